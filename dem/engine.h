@@ -3,10 +3,15 @@
 // Why this shape:
 // - Structure of arrays, particles re-sorted by neighbour cell at every list rebuild, so the force
 //   loop streams through memory (the "spatial sorting" that makes large N fast).
-// - A full Verlet list with a skin (each pair stored for both partners): every particle sums its
-//   own force, so the OpenMP loop has no write conflicts and no reduction over forces; forces do
-//   not even depend on the thread count. Scalars (energy, wall forces) are summed per thread
-//   and then in thread order, so the same thread count gives the same bytes.
+// - A half Verlet list with a skin (each pair once, j > i by slot) and Newton's third law: every
+//   pair is evaluated once, as LAMMPS does with `newton on`. Because slots are sorted by cell,
+//   "j > i" is the half stencil: cells before i's own are never scanned at a rebuild.
+// - OpenMP over chunks of rows, scheduled dynamically (the two cores of a small VM are rarely
+//   equally fast). A row only reaches slots less than `span` ahead, and a chunk is at least that
+//   long, so a chunk's reaction forces fall in itself (added in row order) or in the next chunk
+//   (kept in the chunk's spill buffer and added after a barrier). Every sum is thus in an order
+//   fixed by the list alone: forces, energies and wall loads do not depend on which thread ran
+//   which chunk, nor on the thread count.
 // - All buffers are sized at construction or at a list rebuild; a step allocates nothing.
 // - Walls repel with the same law and parameters as pairs (reduced mass of a wall contact is m_i).
 // Rotation and tangential history are absent: frictionless spheres need neither.
@@ -43,6 +48,7 @@ class Engine {
     lscratch_.resize(N);
     cell_of_.resize(N);
     nbr_count_.assign(N, 0);
+    nbr_start_.assign(N + 1, 0);
     wall_hist_.assign(N * 6 * (H > 0 ? H : 0), 0.0);
     for (int i = 0; i < n_; ++i) {
       x_[i] = p.positions(0, i);
@@ -86,6 +92,15 @@ class Engine {
 
   // ---- results of the last compute_forces ----
   double epot() const { return epot_; }
+  // Mean force over all contacts, pairs and walls, rattlers included (a cheap convergence scale).
+  double mean_contact_force() const { return mean_contact_force_; }
+  // max_i |F_i| over all particles.
+  double max_net_force() const {
+    double m2 = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : m2)
+    for (int i = 0; i < n_; ++i) m2 = std::max(m2, fx_[i] * fx_[i] + fy_[i] * fy_[i] + fz_[i] * fz_[i]);
+    return std::sqrt(m2);
+  }
   double max_overlap() const { return max_overlap_; }
   // Force each wall receives from the particles (>= 0 when pushed outward, law force incl. dashpot).
   const std::array<double, 6>& wall_force() const { return wall_force_; }
@@ -96,81 +111,119 @@ class Engine {
   void compute_forces() {
     const double lo0 = box_.lo.x(), lo1 = box_.lo.y(), lo2 = box_.lo.z();
     const double hi0 = box_.hi.x(), hi1 = box_.hi.y(), hi2 = box_.hi.z();
-    const int cap = cap_;
+    const long span = span_, chunk = chunk_;
+    const int nchunks = nchunks_;
 #pragma omp parallel num_threads(threads_)
     {
-      double ep = 0, maxov = 0;
-      double wf[6] = {0, 0, 0, 0, 0, 0};
       double hist_dummy[H > 0 ? H : 1] = {};
-#pragma omp for schedule(static)
-      for (int i = 0; i < n_; ++i) {
-        const double xi = x_[i], yi = y_[i], zi = z_[i], ri = r_[i];
-        const double vxi = vx_[i], vyi = vy_[i], vzi = vz_[i];
-        double fxi = 0, fyi = 0, fzi = 0;
-        const int* nb = &nbr_[static_cast<std::size_t>(i) * cap];
-        const int cnt = nbr_count_[i];
-        for (int k = 0; k < cnt; ++k) {
-          const int j = nb[k];
-          const double dx = xi - x_[j], dy = yi - y_[j], dz = zi - z_[j];
-          const double rs = ri + r_[j];
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          double* hist = H > 0 ? &hist_[(static_cast<std::size_t>(i) * cap + k) * H] : hist_dummy;
-          if (d2 >= rs * rs) {
-            if constexpr (H > 0) hist[0] = 0.0;
-            continue;
+#pragma omp for schedule(dynamic, 1)
+      for (int c = 0; c < nchunks; ++c) {
+        const long b = c * chunk, e = std::min<long>(n_, b + chunk);
+        double* spill = &spill_[static_cast<std::size_t>(c) * 3 * span];
+        std::fill(spill, spill + 3 * span, 0.0);
+        for (long i = b; i < e; ++i) fx_[i] = fy_[i] = fz_[i] = 0.0;
+        double ep = 0, maxov = 0, fsum = 0;
+        long fcount = 0;
+        double wf[6] = {0, 0, 0, 0, 0, 0};
+        for (long i = b; i < e; ++i) {
+          const double xi = x_[i], yi = y_[i], zi = z_[i], ri = r_[i];
+          const double vxi = vx_[i], vyi = vy_[i], vzi = vz_[i];
+          double fxi = 0, fyi = 0, fzi = 0;
+          for (long k = nbr_start_[i], kend = nbr_start_[i + 1]; k < kend; ++k) {
+            const int j = nbr_[k];
+            const double dx = xi - x_[j], dy = yi - y_[j], dz = zi - z_[j];
+            const double rs = ri + r_[j];
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            double* hist = H > 0 ? &hist_[static_cast<std::size_t>(k) * H] : hist_dummy;
+            if (d2 >= rs * rs) {
+              if constexpr (H > 0) hist[0] = 0.0;
+              continue;
+            }
+            const double d = std::sqrt(d2);
+            const double inv_d = 1.0 / d;
+            const double nx = dx * inv_d, ny = dy * inv_d, nz = dz * inv_d;
+            const double delta = rs - d;
+            double delta_dot = 0;
+            if constexpr (Damping)
+              delta_dot = -((vxi - vx_[j]) * nx + (vyi - vy_[j]) * ny + (vzi - vz_[j]) * nz);
+            const double f = Law::force(params_, delta, delta_dot, hist);
+            const double gx = f * nx, gy = f * ny, gz = f * nz;
+            fxi += gx;
+            fyi += gy;
+            fzi += gz;
+            if (j < e) {
+              fx_[j] -= gx;
+              fy_[j] -= gy;
+              fz_[j] -= gz;
+            } else {
+              double* q = &spill[3 * (j - e)];
+              q[0] -= gx;
+              q[1] -= gy;
+              q[2] -= gz;
+            }
+            ep += Law::energy(params_, delta, hist);
+            if (delta > maxov) maxov = delta;
+            fsum += f;
+            ++fcount;
           }
-          const double d = std::sqrt(d2);
-          const double inv_d = 1.0 / d;
-          const double nx = dx * inv_d, ny = dy * inv_d, nz = dz * inv_d;
-          const double delta = rs - d;
-          double delta_dot = 0;
-          if constexpr (Damping)
-            delta_dot = -((vxi - vx_[j]) * nx + (vyi - vy_[j]) * ny + (vzi - vz_[j]) * nz);
-          const double f = Law::force(params_, delta, delta_dot, hist);
-          fxi += f * nx;
-          fyi += f * ny;
-          fzi += f * nz;
-          ep += 0.5 * Law::energy(params_, delta, hist);
-          if (delta > maxov) maxov = delta;
-        }
-        // Six walls: n points from the wall into the box.
-        const double gap[6] = {xi - lo0, hi0 - xi, yi - lo1, hi1 - yi, zi - lo2, hi2 - zi};
-        const double vel[3] = {vxi, vyi, vzi};
-        double fw[3] = {0, 0, 0};
-        for (int w = 0; w < 6; ++w) {
-          const double delta = ri - gap[w];
-          double* hist = H > 0 ? &wall_hist_[(static_cast<std::size_t>(i) * 6 + w) * H] : hist_dummy;
-          if (delta <= 0) {
-            if constexpr (H > 0) hist[0] = 0.0;
-            continue;
+          // Six walls: n points from the wall into the box.
+          const double gap[6] = {xi - lo0, hi0 - xi, yi - lo1, hi1 - yi, zi - lo2, hi2 - zi};
+          const double vel[3] = {vxi, vyi, vzi};
+          double fw[3] = {0, 0, 0};
+          for (int w = 0; w < 6; ++w) {
+            const double delta = ri - gap[w];
+            double* hist = H > 0 ? &wall_hist_[(static_cast<std::size_t>(i) * 6 + w) * H] : hist_dummy;
+            if (delta <= 0) {
+              if constexpr (H > 0) hist[0] = 0.0;
+              continue;
+            }
+            const double sign = (w & 1) ? -1.0 : 1.0;
+            double delta_dot = 0;
+            if constexpr (Damping) delta_dot = -sign * (vel[w >> 1] - wall_v_[w]);
+            const double f = Law::force(params_, delta, delta_dot, hist);
+            fw[w >> 1] += sign * f;
+            wf[w] += f;
+            ep += Law::energy(params_, delta, hist);
+            if (delta > maxov) maxov = delta;
+            fsum += f;
+            ++fcount;
           }
-          const double sign = (w & 1) ? -1.0 : 1.0;
-          double delta_dot = 0;
-          if constexpr (Damping) delta_dot = -sign * (vel[w >> 1] - wall_v_[w]);
-          const double f = Law::force(params_, delta, delta_dot, hist);
-          fw[w >> 1] += sign * f;
-          wf[w] += f;
-          ep += Law::energy(params_, delta, hist);
-          if (delta > maxov) maxov = delta;
+          fx_[i] += fxi + fw[0];
+          fy_[i] += fyi + fw[1];
+          fz_[i] += fzi + fw[2];
         }
-        fx_[i] = fxi + fw[0];
-        fy_[i] = fyi + fw[1];
-        fz_[i] = fzi + fw[2];
+        double* out = &chunk_scalars_[static_cast<std::size_t>(c) * kPartialStride];
+        out[0] = ep;
+        out[1] = maxov;
+        for (int w = 0; w < 6; ++w) out[2 + w] = wf[w];
+        out[8] = fsum;
+        out[9] = static_cast<double>(fcount);
       }
-      double* out = &partial_[static_cast<std::size_t>(omp_get_thread_num()) * kPartialStride];
-      out[0] = ep;
-      out[1] = maxov;
-      for (int w = 0; w < 6; ++w) out[2 + w] = wf[w];
+      // After the barrier every chunk is done: add each chunk's spill to the next chunk's rows.
+#pragma omp for schedule(dynamic, 1)
+      for (int c = 1; c < nchunks; ++c) {
+        const long b = c * chunk, e = std::min<long>(n_, b + span);
+        const double* q = &spill_[static_cast<std::size_t>(c - 1) * 3 * span];
+        for (long j = b; j < e; ++j) {
+          fx_[j] += q[3 * (j - b)];
+          fy_[j] += q[3 * (j - b) + 1];
+          fz_[j] += q[3 * (j - b) + 2];
+        }
+      }
     }
     epot_ = 0;
     max_overlap_ = 0;
     wall_force_.fill(0.0);
-    for (int t = 0; t < threads_; ++t) {
-      const double* in = &partial_[static_cast<std::size_t>(t) * kPartialStride];
+    double fsum = 0, fcount = 0;
+    for (int c = 0; c < nchunks; ++c) {
+      const double* in = &chunk_scalars_[static_cast<std::size_t>(c) * kPartialStride];
       epot_ += in[0];
       max_overlap_ = std::max(max_overlap_, in[1]);
       for (int w = 0; w < 6; ++w) wall_force_[w] += in[2 + w];
+      fsum += in[8];
+      fcount += in[9];
     }
+    mean_contact_force_ = fcount > 0 ? fsum / fcount : 0.0;
   }
 
   // Σ ½ m v², summed per thread then in thread order.
@@ -202,15 +255,21 @@ class Engine {
     return true;
   }
 
-  // Cell list -> spatial sort (counting sort by cell) -> full Verlet list with cutoff r_i + r_j + skin.
+  // Cell list -> spatial sort (counting sort by cell) -> half Verlet list (j > i) with cutoff
+  // r_i + r_j + skin. Slots are in cell order, so cells before i's own hold only j < i.
   void rebuild() {
     ++rebuilds_;
     double rmax = 0;
     for (int i = 0; i < n_; ++i) rmax = std::max(rmax, r_[i]);
     const double cut = 2.0 * rmax + skin_;
     const Eigen::Vector3d L = box_.hi - box_.lo;
+    // Cells of at least the cutoff, at most ~2 per particle (a dilute start needs no huge grid).
     int nc[3];
-    for (int a = 0; a < 3; ++a) nc[a] = std::max(1, std::min(512, static_cast<int>(std::floor(L[a] / cut))));
+    const double max_cells = 2.0 * n_ + 1000.0;
+    for (double h = cut;; h *= 1.1) {
+      for (int a = 0; a < 3; ++a) nc[a] = std::max(1, std::min(1024, static_cast<int>(std::floor(L[a] / h))));
+      if (static_cast<double>(nc[0]) * nc[1] * nc[2] <= max_cells) break;
+    }
     const double cs[3] = {L[0] / nc[0], L[1] / nc[1], L[2] / nc[2]};
     const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
     cell_start_.assign(ncell + 1, 0);
@@ -234,9 +293,9 @@ class Engine {
     if constexpr (H > 0) {
       if (!nbr_.empty())
         for (int i = 0; i < n_; ++i)
-          for (int k = 0; k < nbr_count_[i]; ++k) {
-            const double h = hist_[(static_cast<std::size_t>(i) * cap_ + k) * H];
-            if (h > 0) old_hist[pair_key(id_[i], id_[nbr_[static_cast<std::size_t>(i) * cap_ + k]])] = h;
+          for (long k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+            const double h = hist_[static_cast<std::size_t>(k) * H];
+            if (h > 0) old_hist[pair_key(id_[i], id_[nbr_[k]])] = h;
           }
       permute(wall_hist_, 6 * H);
     }
@@ -246,44 +305,67 @@ class Engine {
     for (int s = 0; s < n_; ++s) lscratch_[s] = cell_of_[order_[s]];
     cell_of_.swap(lscratch_);
 
-    // Build the full list; grow the per-particle capacity if a particle overflows.
+    // Build the half list; grow the per-particle capacity if a particle overflows. Slots are in
+    // cell order, so the three cells (cx-1..cx+1, cy', cz') of one stencil row are one contiguous
+    // range of slots: nine ranges per particle instead of 27 cells, and of those only the rows
+    // after i's own (and the rest of its own row) hold j > i.
     for (;;) {
-      nbr_.resize(static_cast<std::size_t>(n_) * cap_);
+      nbr_scratch_.resize(static_cast<std::size_t>(n_) * cap_);
       int overflow = 0;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow)
       for (int i = 0; i < n_; ++i) {
         const long c = cell_of_[i];
         const int cx = static_cast<int>(c % nc[0]), cy = static_cast<int>((c / nc[0]) % nc[1]),
                   cz = static_cast<int>(c / (static_cast<long>(nc[0]) * nc[1]));
+        const double xi = x_[i], yi = y_[i], zi = z_[i], ri = r_[i];
+        const int x_lo = std::max(0, cx - 1), x_hi = std::min(nc[0] - 1, cx + 1);
         int cnt = 0;
-        int* nb = &nbr_[static_cast<std::size_t>(i) * cap_];
-        for (int ez = std::max(0, cz - 1); ez <= std::min(nc[2] - 1, cz + 1); ++ez)
-          for (int ey = std::max(0, cy - 1); ey <= std::min(nc[1] - 1, cy + 1); ++ey)
-            for (int ex = std::max(0, cx - 1); ex <= std::min(nc[0] - 1, cx + 1); ++ex) {
-              const long e = (static_cast<long>(ez) * nc[1] + ey) * nc[0] + ex;
-              for (long j = cell_start_[e]; j < cell_start_[e + 1]; ++j) {
-                if (j == i) continue;
-                const double dx = x_[i] - x_[j], dy = y_[i] - y_[j], dz = z_[i] - z_[j];
-                const double rc = r_[i] + r_[j] + skin_;
-                if (dx * dx + dy * dy + dz * dz < rc * rc) {
-                  if (cnt < cap_) nb[cnt] = static_cast<int>(j);
-                  ++cnt;
-                }
-              }
+        int* nb = &nbr_scratch_[static_cast<std::size_t>(i) * cap_];
+        const int last = cap_ - 1;
+        for (int ez = cz; ez <= std::min(nc[2] - 1, cz + 1); ++ez)
+          for (int ey = ez == cz ? cy : std::max(0, cy - 1); ey <= std::min(nc[1] - 1, cy + 1); ++ey) {
+            const long row = (static_cast<long>(ez) * nc[1] + ey) * nc[0];
+            const long j0 = ez == cz && ey == cy ? i + 1 : cell_start_[row + x_lo];
+            const long j1 = cell_start_[row + x_hi + 1];
+            for (long j = j0; j < j1; ++j) {
+              const double dx = xi - x_[j], dy = yi - y_[j], dz = zi - z_[j];
+              const double rc = ri + r_[j] + skin_;
+              // Branch-free append: the spare slot is overwritten unless the pair is kept.
+              nb[std::min(cnt, last)] = static_cast<int>(j);
+              cnt += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
             }
+          }
         nbr_count_[i] = cnt;
         overflow = std::max(overflow, cnt);
       }
-      if (overflow <= cap_) break;
+      if (overflow < cap_) break;  // the branch-free append needs one spare slot
       cap_ = overflow + 16;
     }
+    // Packed rows (CSR): the force loop then streams through the list.
+    nbr_start_[0] = 0;
+    for (int i = 0; i < n_; ++i) nbr_start_[i + 1] = nbr_start_[i] + nbr_count_[i];
+    nbr_.resize(static_cast<std::size_t>(nbr_start_[n_]));
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (int i = 0; i < n_; ++i)
+      std::copy_n(&nbr_scratch_[static_cast<std::size_t>(i) * cap_], nbr_count_[i], &nbr_[nbr_start_[i]]);
+    // Chunks for compute_forces: at least `span` rows each (see the header), about 8 per thread
+    // at most, and a fixed function of the list alone.
+    long span = 1;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : span)
+    for (int i = 0; i < n_; ++i)
+      for (long k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) span = std::max<long>(span, nbr_[k] - i + 1);
+    span_ = span;
+    chunk_ = std::max<long>(span_, (n_ + kMaxChunks - 1) / kMaxChunks);
+    nchunks_ = static_cast<int>((n_ + chunk_ - 1) / chunk_);
+    spill_.resize(static_cast<std::size_t>(nchunks_) * 3 * span_);
+    chunk_scalars_.resize(static_cast<std::size_t>(nchunks_) * kPartialStride);
     if constexpr (H > 0) {
-      hist_.assign(static_cast<std::size_t>(n_) * cap_ * H, 0.0);
+      hist_.assign(nbr_.size() * H, 0.0);
       if (!old_hist.empty())
         for (int i = 0; i < n_; ++i)
-          for (int k = 0; k < nbr_count_[i]; ++k) {
-            auto it = old_hist.find(pair_key(id_[i], id_[nbr_[static_cast<std::size_t>(i) * cap_ + k]]));
-            if (it != old_hist.end()) hist_[(static_cast<std::size_t>(i) * cap_ + k) * H] = it->second;
+          for (long k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+            auto it = old_hist.find(pair_key(id_[i], id_[nbr_[k]]));
+            if (it != old_hist.end()) hist_[static_cast<std::size_t>(k) * H] = it->second;
           }
     }
     x0_ = x_;
@@ -297,14 +379,13 @@ class Engine {
   void for_each_contact(Visit&& visit) const {
     double hist_dummy[H > 0 ? H : 1] = {};
     for (int i = 0; i < n_; ++i)
-      for (int k = 0; k < nbr_count_[i]; ++k) {
-        const int j = nbr_[static_cast<std::size_t>(i) * cap_ + k];
-        if (j < i) continue;
+      for (long k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+        const int j = nbr_[k];
         const double dx = x_[i] - x_[j], dy = y_[i] - y_[j], dz = z_[i] - z_[j];
         const double rs = r_[i] + r_[j];
         const double d2 = dx * dx + dy * dy + dz * dz;
         if (d2 >= rs * rs) continue;
-        const double* h = H > 0 ? &hist_[(static_cast<std::size_t>(i) * cap_ + k) * H] : hist_dummy;
+        const double* h = H > 0 ? &hist_[static_cast<std::size_t>(k) * H] : hist_dummy;
         double hcopy[H > 0 ? H : 1];
         std::copy(h, h + (H > 0 ? H : 1), hcopy);
         const double d = std::sqrt(d2);
@@ -336,9 +417,9 @@ class Engine {
   std::vector<std::pair<long, long>> listed_pairs() const {
     std::vector<std::pair<long, long>> out;
     for (int i = 0; i < n_; ++i)
-      for (int k = 0; k < nbr_count_[i]; ++k) {
-        const long a = id_[i], b = id_[nbr_[static_cast<std::size_t>(i) * cap_ + k]];
-        if (a < b) out.emplace_back(a, b);
+      for (long k = nbr_start_[i]; k < nbr_start_[i + 1]; ++k) {
+        const long a = id_[i], b = id_[nbr_[k]];
+        out.emplace_back(std::min(a, b), std::max(a, b));
       }
     std::sort(out.begin(), out.end());
     return out;
@@ -356,7 +437,8 @@ class Engine {
   }
 
  private:
-  static constexpr std::size_t kPartialStride = 16;  // 8 used; padded against false sharing
+  static constexpr std::size_t kPartialStride = 16;  // 10 used; padded against false sharing
+  static constexpr long kMaxChunks = 64;              // independent of the thread count
 
   static std::uint64_t pair_key(long a, long b) {
     if (a > b) std::swap(a, b);
@@ -387,11 +469,16 @@ class Engine {
   std::vector<double> x0_, y0_, z0_, r0_, scratch_;
   std::vector<long> id_, lscratch_, cell_of_, cell_start_, cell_fill_;
   std::vector<int> order_;
-  std::vector<int> nbr_, nbr_count_;
-  int cap_ = 48;
+  std::vector<int> nbr_, nbr_count_, nbr_scratch_;  // nbr_: row i is [nbr_start_[i], nbr_start_[i+1])
+  std::vector<long> nbr_start_;
+  int cap_ = 32;
   std::vector<double> hist_, wall_hist_;
   std::vector<double> partial_;
-  double epot_ = 0, max_overlap_ = 0;
+  long span_ = 1, chunk_ = 1;  // rows reach at most span_ - 1 slots ahead; chunk_ >= span_ rows
+  int nchunks_ = 1;
+  std::vector<double> spill_;          // per chunk: reaction forces on the next span_ slots
+  std::vector<double> chunk_scalars_;  // per chunk: energy, max overlap, six wall forces
+  double epot_ = 0, max_overlap_ = 0, mean_contact_force_ = 0;
   std::array<double, 6> wall_force_{};
   long rebuilds_ = 0;
 };

@@ -328,7 +328,7 @@ class Runner {
     auto& r = engine_.radius();
     const auto& ids = engine_.ids();
     if (opt_.protocol == "growth") {
-      const long G = opt_.growth_steps > 0 ? opt_.growth_steps : (opt_.relax == "md" ? 20000 : 5000);
+      const long G = opt_.growth_steps > 0 ? opt_.growth_steps : (opt_.relax == "md" ? 20000 : 2500);
       const double s0 = std::cbrt(opt_.lattice_fraction / opt_.volume_fraction);
       auto set_scale = [&](double s) {
         for (int q = 0; q < n; ++q) r[q] = s * r_full_[ids[q]];
@@ -517,7 +517,11 @@ class Runner {
       if (check_and_report("relax-fire", k, 0, true, 50)) {
         if (!(engine_.epot() < 100.0 * e_start + 1e-300))
           fail("FIRE: potential energy grew from " + fmt_g(e_start, 8) + " to " + fmt_g(engine_.epot(), 8));
-        if (last_ratio_ <= opt_.epsilon) {
+        // The full analysis (rattlers, residual) only once the cheap bound over all particles
+        // is close: it is serial and costs about as much as ten steps.
+        const double mean_f = engine_.mean_contact_force();
+        const bool near = opt_.residual <= 0 || (mean_f > 0 && engine_.max_net_force() <= 4.0 * opt_.residual * mean_f);
+        if (last_ratio_ <= opt_.epsilon && near) {
           const auto a = analyse(engine_);
           last_residual_ = a.stats.force_balance_residual;
           if (opt_.residual <= 0 || last_residual_ <= opt_.residual) {
@@ -584,7 +588,8 @@ class Runner {
       std::ostringstream line;
       line << "dem: " << phase << " step " << k;
       if (total > 0) line << "/" << total;
-      line << "  Ekin/Epot " << fmt_g(last_ratio_, 3) << "  " << fmt_g(rate, 3) << " particle-steps/s";
+      line << "  Ekin/Epot " << fmt_g(last_ratio_, 3) << "  " << fmt_g(rate, 3) << " particle-steps/s  rebuilds "
+           << engine_.rebuilds();
       if (total > 0 && rate > 0)
         line << "  ETA " << fmt_g(static_cast<double>(total - k) * engine_.size() / rate, 3) << " s";
       if (relaxing && std::isfinite(prev_ratio_) && prev_ratio_ > 0 && last_ratio_ > 0 && last_ratio_ < prev_ratio_) {

@@ -41,7 +41,7 @@ void add_dem_command(CLI::App& app) {
   c->add_option("--dt-fraction", opt->dt_fraction, "default dt = t_c / this")->capture_default_str();
   c->add_flag("--allow-unstable", opt->allow_unstable, "accept a timestep past the stability limit");
   c->add_option("--skin", opt->skin, "Verlet skin (default 0.3 r_min)");
-  c->add_option("--growth-steps", opt->growth_steps, "growth protocol: steps of growth (default 20000 md, 5000 fire)");
+  c->add_option("--growth-steps", opt->growth_steps, "growth protocol: steps of growth (default 20000 md, 2500 fire)");
   c->add_option("--wall-speed", opt->wall_speed, "pressure protocol: wall speed (default 0.05 r_max/t_c)");
   c->add_option("--max-steps", opt->max_steps, "give up after this many steps")->capture_default_str();
   c->add_option("--out", *out, "output directory")->required();
