@@ -46,7 +46,8 @@ inline Json packing_key(const dem::DemOptions& o) {
               {"restitution", o.law.restitution}, {"protocol", o.protocol},         {"relax", o.relax},
               {"seed", o.seed},             {"threads", o.threads},                 {"epsilon", o.epsilon},
               {"residual", o.residual},     {"dt", o.dt},                           {"dt_fraction", o.dt_fraction},
-              {"growth_steps", o.growth_steps}, {"pressure", o.pressure}};
+              {"growth_steps", o.growth_steps}, {"pressure", o.pressure},
+              {"engine", 2}};  // bump when the DEM engine changes its trajectories
 }
 
 // "dem-N8000-nu0.68-lsd-s1"
