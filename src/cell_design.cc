@@ -1,5 +1,7 @@
 #include "src/cell_design.h"
 
+#include "src/power_law.h"
+
 #include <algorithm>
 #include <array>
 #include <tuple>
@@ -38,15 +40,9 @@ int direct_index(const std::vector<RadiusStatistics>& r, double confidence) {
 }
 
 double power_law_n(const std::vector<RadiusStatistics>& r, double tolerance, double* slope) {
-  std::vector<double> x, y;
-  for (const auto& s : r)
-    if (s.delta_rel > 0 && s.mean_n > 0) {
-      x.push_back(std::log(s.delta_rel));
-      y.push_back(std::log(s.mean_n));
-    }
-  const auto line = least_squares_line(x, y);
-  if (slope) *slope = line.slope;
-  return std::exp(line.intercept + line.slope * std::log(tolerance));
+  const PowerLawFit f = fit_power_law(n_delta_points(r, true), n_delta_points(r, false));
+  if (slope) *slope = f.exponent;
+  return f.prefactor * std::pow(tolerance, f.exponent);
 }
 
 std::pair<double, double> interval(std::vector<double> v) {

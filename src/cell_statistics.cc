@@ -1,5 +1,7 @@
 #include "src/cell_statistics.h"
 
+#include "src/power_law.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -126,26 +128,30 @@ std::vector<RadiusStatistics> radius_statistics(const CellSamples& s, const std:
   return out;
 }
 
-double n_delta_slope(const std::vector<RadiusStatistics>& r) {
-  std::vector<double> x, y;
+std::vector<double> n_delta_points(const std::vector<RadiusStatistics>& r, bool x) {
+  std::vector<double> v;
   for (const auto& s : r)
-    if (s.delta_rel > 0 && s.mean_n > 0) {
-      x.push_back(std::log(s.delta_rel));
-      y.push_back(std::log(s.mean_n));
-    }
-  if (x.size() < 2) throw NumericalError("n(δ) exponent: fewer than two radii with δ_α > 0");
-  return least_squares_line(x, y).slope;
+    if (s.delta_rel > 0 && s.mean_n > 0) v.push_back(x ? s.delta_rel : s.mean_n);
+  return v;
 }
 
-double sigma_r_slope(const std::vector<RadiusStatistics>& r) {
-  std::vector<double> x, y;
+std::vector<double> sigma_r_points(const std::vector<RadiusStatistics>& r, bool x) {
+  std::vector<double> v;
   for (const auto& s : r)
-    if (s.sigma_rel > 0) {
-      x.push_back(std::log(s.r_star));
-      y.push_back(std::log(s.sigma_rel));
-    }
-  if (x.size() < 2) throw NumericalError("σ(R) exponent: fewer than two radii with σ_P > 0");
-  return least_squares_line(x, y).slope;
+    if (s.sigma_rel > 0) v.push_back(x ? s.r_star : s.sigma_rel);
+  return v;
+}
+
+PowerLawFit n_delta_fit(const std::vector<RadiusStatistics>& r, double confidence) {
+  const auto x = n_delta_points(r, true);
+  if (x.size() < 3) throw NumericalError("n(δ) exponent: fewer than three radii with δ_α > 0");
+  return fit_power_law(x, n_delta_points(r, false), {}, confidence);
+}
+
+PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double confidence) {
+  const auto x = sigma_r_points(r, true);
+  if (x.size() < 3) throw NumericalError("σ(R) exponent: fewer than three radii with σ_P > 0");
+  return fit_power_law(x, sigma_r_points(r, false), {}, confidence);
 }
 
 std::vector<std::vector<RadiusStatistics>> bootstrap_statistics(const CellSamples& s, const Resampling& res,
@@ -221,8 +227,15 @@ CellAnalysis analyse_pressure_cells(const std::vector<WallForceField>& walls, co
   for (const auto& r : a.radii)
     if (r.cells < 2)
       throw NumericalError("R* = " + std::to_string(r.r_star) + " has fewer than two cells: no spread to measure");
-  a.n_delta.value = n_delta_slope(a.radii);
-  a.sigma_r.value = sigma_r_slope(a.radii);
+  const PowerLawFit nd_fit = n_delta_fit(a.radii, opt.ci_level), sr_fit = sigma_r_fit(a.radii, opt.ci_level);
+  auto set_fit = [](ExponentEstimate& e, const PowerLawFit& f) {
+    e.value = f.exponent;
+    e.lsq_stderr = f.exponent_stderr;
+    e.lsq_ci_low = f.ci_low;
+    e.lsq_ci_high = f.ci_high;
+  };
+  set_fit(a.n_delta, nd_fit);
+  set_fit(a.sigma_r, sr_fit);
 
   const Resampling res = resampling_units(s, walls, opt.cells.r_max);
   a.resampling = res.kind;
@@ -237,10 +250,10 @@ CellAnalysis analyse_pressure_cells(const std::vector<WallForceField>& walls, co
   std::vector<double> nd, sr;
   for (const auto& st : boot) {
     try {
-      const double x = n_delta_slope(st), y = sigma_r_slope(st);
+      const double x = n_delta_fit(st).exponent, y = sigma_r_fit(st).exponent;
       nd.push_back(x);
       sr.push_back(y);
-    } catch (const NumericalError&) {
+    } catch (const NumericalError&) {  // a resample without three usable radii
     }
   }
   if (nd.size() < boot.size() / 2)

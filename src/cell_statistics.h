@@ -7,8 +7,8 @@
 //   compound iid:    σ_P² = (<n> Var(f) + Var(n) <f>²) / (π R²)², the exact variance of a random
 //                    sum of iid forces over a random number of contacts;
 // with σ_w, <f> the pooled force moments of all contacts of all walls.
-// Exponents: least-squares slopes of log <n> against log(δ_α/μ_P) (CLT: -2) and of log(σ_P/μ_P)
-// against log R* (CLT: -1) over the radius grid. Their 95 % intervals come from a percentile
+// Exponents: power laws <n> ∝ (δ_α/μ_P)^s (CLT: s = -2) and σ_P/μ_P ∝ R*^t (CLT: t = -1) over the
+// radius grid, fitted by src/power_law.h (every replicate too). Their 95 % intervals come from a percentile
 // bootstrap over walls (>= 2 walls: each resample draws whole walls, so the dependence of overlapping
 // cells within a wall is kept) or, for a single wall, over square spatial blocks of side 2 R_max.
 #pragma once
@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "src/power_law.h"
 #include "src/pressure_cells.h"
 
 namespace granforce {
@@ -39,6 +40,9 @@ struct ExponentEstimate {
   double value = 0;
   double ci_low = 0, ci_high = 0;  // percentile bootstrap interval at `ci_level`
   double boot_stderr = 0;          // standard deviation of the bootstrap replicates
+  // The least-squares interval of the same fit (Student t over the radius grid). It treats the
+  // nested cells' points as independent, so it is too narrow; shown for comparison only.
+  double lsq_stderr = 0, lsq_ci_low = 0, lsq_ci_high = 0;
 };
 
 struct AnalysisOptions {
@@ -88,8 +92,12 @@ std::vector<std::vector<RadiusStatistics>> bootstrap_statistics(const CellSample
                                                                 double alpha, double tolerance, int resamples,
                                                                 std::uint64_t seed);
 
-// Slopes from per-radius statistics; throws NumericalError with fewer than two usable radii.
-double n_delta_slope(const std::vector<RadiusStatistics>& r);
-double sigma_r_slope(const std::vector<RadiusStatistics>& r);
+// The two power laws from per-radius statistics (src/power_law.h); radii without a positive
+// spread are left out. Throws NumericalError with fewer than three usable radii.
+PowerLawFit n_delta_fit(const std::vector<RadiusStatistics>& r, double confidence = 0.95);
+PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double confidence = 0.95);
+// Their points: x (δ_α/μ_P or R*) when `x`, else y (<n> or σ_P/μ_P).
+std::vector<double> n_delta_points(const std::vector<RadiusStatistics>& r, bool x);
+std::vector<double> sigma_r_points(const std::vector<RadiusStatistics>& r, bool x);
 
 }  // namespace granforce

@@ -48,26 +48,4 @@ double expected_normal_maximum(long m) {
 
 double normal_quantile(double p) { return gsl_cdf_ugaussian_Pinv(p); }
 
-LineFit least_squares_line(const std::vector<double>& x, const std::vector<double>& y) {
-  const size_t n = x.size();
-  if (n < 2 || y.size() != n) throw NumericalError("a line fit needs at least two points");
-  double mx = 0, my = 0;
-  for (size_t i = 0; i < n; ++i) {
-    mx += x[i];
-    my += y[i];
-  }
-  mx /= static_cast<double>(n);
-  my /= static_cast<double>(n);
-  double sxx = 0, sxy = 0;
-  for (size_t i = 0; i < n; ++i) {
-    sxx += (x[i] - mx) * (x[i] - mx);
-    sxy += (x[i] - mx) * (y[i] - my);
-  }
-  if (!(sxx > 0)) throw NumericalError("a line fit needs at least two distinct x values");
-  LineFit f;
-  f.slope = sxy / sxx;
-  f.intercept = my - f.slope * mx;
-  return f;
-}
-
 }  // namespace granforce

@@ -19,11 +19,4 @@ double expected_normal_maximum(long m);
 // Φ⁻¹(p), the standard normal quantile (GSL).
 double normal_quantile(double p);
 
-// Ordinary least-squares slope and intercept of y against x (at least two distinct x).
-struct LineFit {
-  double slope = 0;
-  double intercept = 0;
-};
-LineFit least_squares_line(const std::vector<double>& x, const std::vector<double>& y);
-
 }  // namespace granforce

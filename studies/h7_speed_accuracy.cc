@@ -358,7 +358,7 @@ int main(int argc, char** argv) {
       std::string fit_lines;
       int series = 0;
       for (double alpha : {0.0, 0.05}) {
-        std::vector<double> lm, lw_s, lw_t;
+        std::vector<double> ms, ws_all, wt_all;
         for (int m0 : {4, 8, 16, 32, 64}) {
           const int m = static_cast<int>(m0 * scale);
           std::vector<WallForceField> fields;
@@ -377,9 +377,9 @@ int main(int argc, char** argv) {
           const auto r = analyse_pressure_cells(fields, a);
           const double t = seconds_since(t0);
           const double ws = r.n_delta.ci_high - r.n_delta.ci_low, wt = r.sigma_r.ci_high - r.sigma_r.ci_low;
-          lm.push_back(std::log(m));
-          lw_s.push_back(std::log(ws));
-          lw_t.push_back(std::log(wt));
+          ms.push_back(m);
+          ws_all.push_back(ws);
+          wt_all.push_back(wt);
           csv << alpha << ',' << m << ',' << r.n_delta.value << ',' << r.n_delta.ci_low << ',' << r.n_delta.ci_high << ','
               << ws << ',' << r.sigma_r.value << ',' << r.sigma_r.ci_low << ',' << r.sigma_r.ci_high << ',' << wt << ','
               << t << '\n';
@@ -389,32 +389,20 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "h7: MC alpha %g M = %d: s %.3f width %.4f, t %.3f width %.4f\n", alpha, m,
                        r.n_delta.value, ws, r.sigma_r.value, wt);
         }
-        // Slope of log width against log M with its standard error from the residuals.
-        auto slope_se = [&](const std::vector<double>& y, double& se) {
-          const auto f = least_squares_line(lm, y);
-          double sxx = 0, ssr = 0, mx = 0;
-          for (double x : lm) mx += x / lm.size();
-          for (size_t i = 0; i < lm.size(); ++i) {
-            sxx += (lm[i] - mx) * (lm[i] - mx);
-            const double e = y[i] - f.intercept - f.slope * lm[i];
-            ssr += e * e;
-          }
-          se = std::sqrt(ssr / (lm.size() - 2) / sxx);
-          return f;
-        };
-        double se_s = 0, se_t = 0;
-        const auto fs_ = slope_se(lw_s, se_s), ft_ = slope_se(lw_t, se_t);
+        // Width ∝ M^k (src/power_law: the one way of fitting an exponent), k with its standard error.
+        const PowerLawFit fs_ = fit_power_law(ms, ws_all), ft_ = fit_power_law(ms, wt_all);
+        const double se_s = fs_.exponent_stderr, se_t = ft_.exponent_stderr;
         const std::string at = "α = " + format_number(alpha);
-        report.results()["ci_width_slope_n_delta_alpha" + format_number(alpha)] = {fs_.slope, se_s};
-        report.results()["ci_width_slope_sigma_r_alpha" + format_number(alpha)] = {ft_.slope, se_t};
-        const bool half_s = std::abs(fs_.slope + 0.5) <= 2 * se_s + 0.05;
-        const bool half_t = std::abs(ft_.slope + 0.5) <= 2 * se_t + 0.05;
+        report.results()["ci_width_slope_n_delta_alpha" + format_number(alpha)] = {fs_.exponent, se_s};
+        report.results()["ci_width_slope_sigma_r_alpha" + format_number(alpha)] = {ft_.exponent, se_t};
+        const bool half_s = std::abs(fs_.exponent + 0.5) <= 2 * se_s + 0.05;
+        const bool half_t = std::abs(ft_.exponent + 0.5) <= 2 * se_t + 0.05;
         report.verdict("Does the CI width of the n(δ) exponent fall as M^-1/2 (" + at + "; slope within 2 SE + 0.05 of -0.5)?",
-                       half_s, "slope " + format_number(fs_.slope, 3) + " ± " + format_number(se_s, 2));
+                       half_s, "slope " + format_number(fs_.exponent, 3) + " ± " + format_number(se_s, 2));
         if (alpha == 0.05)
           report.verdict("Does the CI width of the σ exponent fall as M^-1/2 (slope within 2 SE + 0.05 of -0.5)?", half_t,
-                         "slope " + format_number(ft_.slope, 3) + " ± " + format_number(se_t, 2));
-        const double m_needed = std::exp((std::log(0.05) - fs_.intercept) / fs_.slope);
+                         "slope " + format_number(ft_.exponent, 3) + " ± " + format_number(se_t, 2));
+        const double m_needed = std::pow(0.05 / fs_.prefactor, 1.0 / fs_.exponent);
         report.results()["realisations_for_width_0.05_n_delta_alpha" + format_number(alpha)] = m_needed;
         report.paragraph("Part C, " + at + ": realisations for a 0.05-wide CI of the n(δ) exponent, from the fitted "
                          "width law: M ≈ " + format_number(m_needed, 3) + ". With α = 0 δ_0 is half the range of ALL "

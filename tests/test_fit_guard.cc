@@ -11,7 +11,6 @@
 #include "src/fit/force_histogram.h"
 #include "src/fit/pdf_fit.h"
 #include "src/fit/pdf_formulas.h"
-#include "src/fit/power_law_fit.h"
 #include "src/fit/special_functions.h"
 
 #if defined(CHECK_EQ) || defined(CHECK_NOTNULL) || defined(LOG) || defined(GOOGLE_LOG_INFO)

@@ -155,8 +155,4 @@ TEST_CASE("sample statistics: half-widths and the expected Gaussian maximum", "[
   CHECK(expected_normal_maximum(1) == 0.0);
   CHECK(expected_normal_maximum(2) == Approx(1 / std::sqrt(kPi)).epsilon(1e-9));
   CHECK(expected_normal_maximum(3) == Approx(1.5 / std::sqrt(kPi)).epsilon(1e-9));
-  const auto line = least_squares_line({0, 1, 2, 3}, {1, 3, 5, 7});
-  CHECK(line.slope == Approx(2));
-  CHECK(line.intercept == Approx(1));
-  CHECK_THROWS_AS(least_squares_line({1, 1}, {2, 3}), NumericalError);
 }

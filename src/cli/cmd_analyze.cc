@@ -92,11 +92,14 @@ void run(const AnalyzeArgs& a) {
                   {"corr_bin", a.corr_bin}, {"corr_max", a.corr_max}};
   auto expo = [&](const ExponentEstimate& e, double clt) {
     return Json{{"value", e.value}, {"ci_low", e.ci_low}, {"ci_high", e.ci_high},
-                {"bootstrap_stderr", e.boot_stderr}, {"ci_level", opt.ci_level}, {"clt", clt}};
+                {"bootstrap_stderr", e.boot_stderr}, {"ci_level", opt.ci_level}, {"clt", clt},
+                {"least_squares", {{"stderr", e.lsq_stderr}, {"ci_low", e.lsq_ci_low}, {"ci_high", e.lsq_ci_high},
+                                   {"note", "Student t over the radius grid; nested cells make it too narrow"}}}};
   };
   j["n_delta_exponent"] = expo(res.n_delta, -2.0);
   j["sigma_r_exponent"] = expo(res.sigma_r, -1.0);
-  j["interval"] = {{"method", "percentile bootstrap"}, {"resampling", res.resampling},
+  j["interval"] = {{"method", "percentile bootstrap"}, {"fit", "power law, least squares in log space (src/power_law.h)"},
+                   {"resampling", res.resampling},
                    {"units", res.resampling_units}, {"resamples", res.resamples}};
   j["centres"] = res.centres;
   j["contacts"] = res.contacts;
@@ -153,6 +156,9 @@ plot 'correlation.csv' skip 1 using 1:(abs($5)) with linespoints pt 7 title '|1 
               "bootstrap over %ld %s)\n",
               res.n_delta.value, res.n_delta.ci_low, res.n_delta.ci_high, res.sigma_r.value, res.sigma_r.ci_low,
               res.sigma_r.ci_high, a.cells.c_str(), res.centres, res.resampling_units, res.resampling.c_str());
+  std::printf("least-squares intervals (same fit, points taken as independent): n_delta [%.4f, %.4f]  "
+              "sigma_r [%.4f, %.4f]\n",
+              res.n_delta.lsq_ci_low, res.n_delta.lsq_ci_high, res.sigma_r.lsq_ci_low, res.sigma_r.lsq_ci_high);
 }
 
 }  // namespace
