@@ -76,12 +76,12 @@ region wy0 plane 0 $XLO 0 0 1 0 side in move NULL v_d NULL units box
 region wy1 plane 0 $XHI 0 0 -1 0 side in move NULL v_md NULL units box
 region wz0 plane 0 0 $XLO 0 0 1 side in move NULL NULL v_d units box
 region wz1 plane 0 0 $XHI 0 0 -1 side in move NULL NULL v_md units box
-fix wx0 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wx0
-fix wx1 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wx1
-fix wy0 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wy0
-fix wy1 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wy1
-fix wz0 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wz0
-fix wz1 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wz1
+fix wx0 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wx0 contacts
+fix wx1 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wx1 contacts
+fix wy0 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wy0 contacts
+fix wy1 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wy1 contacts
+fix wz0 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wz0 contacts
+fix wz1 all wall/gran/region granular hooke 1e5 $GAMMA tangential linear_nohistory 0 0 damping velocity region wz1 contacts
 fix integ all nve/sphere
 compute ke all ke
 thermo_style custom step c_ke
@@ -95,6 +95,16 @@ fix halt all halt 100 v_ke <= $KE_TARGET error continue
 run 50000000
 dump final all custom 1 $WORK/lammps-final.dump id radius x y z
 dump_modify final format float %.17g
+# LAMMPS's own wall forces: column 2-4 of each wall fix's per-atom contact array is the force the
+# wall exerts on the particle; its sum along the wall's normal is the force on the wall.
+compute fx0 all reduce sum f_wx0[2]
+compute fx1 all reduce sum f_wx1[2]
+compute fy0 all reduce sum f_wy0[3]
+compute fy1 all reduce sum f_wy1[3]
+compute fz0 all reduce sum f_wz0[4]
+compute fz1 all reduce sum f_wz1[4]
+thermo_style custom step c_fx0 c_fx1 c_fy0 c_fy1 c_fz0 c_fz1
+thermo_modify format float %.17g norm no
 run 0
 EOF
 
@@ -166,5 +176,20 @@ crit = 1.36 * math.sqrt((len(xa) + len(xb)) / (len(xa) * len(xb)))
 print(f"KS statistic of f/<f> on the walls, granforce vs LAMMPS: D = {d:.4f} "
       f"(5% critical value for independent samples {crit:.4f}; n = {len(xa)}, {len(xb)})")
 imp = json.load(open(f"{work}/lammps-walls/summary.json"))["results"]["wall_pressure"]
-print("LAMMPS packing wall force sums (import):", {w: round(imp[w]["force"], 3) for w in walls})
+# The last thermo block of the serial log: step and LAMMPS's six wall forces.
+last = None
+for line in open(f"{work}/log.serial"):
+    t = line.split()
+    if t[:2] == ["Step", "c_fx0"]:
+        last = "header"
+    elif last == "header" and len(t) == 7:
+        last = [abs(float(v)) for v in t[1:]]
+lmp_f = dict(zip(walls, last)) if isinstance(last, list) else {}
+worst_f = 0.0
+for w in walls:
+    a, b = imp[w]["force"], lmp_f.get(w, float("nan"))
+    rel = abs(a - b) / b if b else float("nan")
+    worst_f = max(worst_f, rel)
+    print(f"wall {w}: import of the LAMMPS dump {a:.10g}, LAMMPS's fix wall/gran {b:.10g}, relative difference {rel:.3g}")
+print(f"wall force sums, import vs LAMMPS: max relative difference {worst_f:.3g}")
 EOF

@@ -1,5 +1,6 @@
 #include "models/grf_match.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -8,57 +9,130 @@
 
 namespace granforce {
 
+namespace {
+
+struct Bins {
+  std::vector<double> r, rho, w;
+};
+
+// Best a for shape g at the bins (weighted least squares, a clamped to [0, 1]) and its χ².
+double fit_amplitude(const Bins& b, const std::vector<double>& g, double& a) {
+  double sg = 0, gg = 0;
+  for (size_t i = 0; i < b.r.size(); ++i) {
+    sg += b.w[i] * b.rho[i] * g[i];
+    gg += b.w[i] * g[i] * g[i];
+  }
+  a = gg > 0 ? std::clamp(sg / gg, 0.0, 1.0) : 0.0;
+  double chi2 = 0;
+  for (size_t i = 0; i < b.r.size(); ++i) chi2 += b.w[i] * std::pow(b.rho[i] - a * g[i], 2);
+  return chi2;
+}
+
+// Grid search of one family; updates `best` when it finds a lower χ².
+void search_family(const Bins& b, const std::string& family, double r_unit, MatchedFit& best, double& best_chi2) {
+  std::vector<double> lengths, wavelengths{0.0};
+  for (int k = 0; k < 120; ++k) lengths.push_back(0.05 * std::pow(2000.0, k / 119.0) * r_unit);
+  if (family == "oscillation") {
+    wavelengths.clear();
+    for (int k = 0; k < 60; ++k) wavelengths.push_back(0.5 * std::pow(80.0, k / 59.0) * r_unit);
+  }
+  std::vector<double> g(b.r.size());
+  for (double ell : lengths)
+    for (double lambda : wavelengths) {
+      CovarianceSpec s;
+      s.family = family;
+      s.length = ell;
+      if (family == "oscillation") s.wavelength = lambda;
+      if (family == "hyperuniform") s.alpha = 2.0;
+      const auto cov = make_covariance(s);
+      const double c0 = (*cov)(0.0);
+      for (size_t i = 0; i < b.r.size(); ++i) g[i] = (*cov)(b.r[i]) / c0;
+      double a = 0;
+      const double chi2 = fit_amplitude(b, g, a);
+      if (chi2 < best_chi2) {
+        best_chi2 = chi2;
+        best = {family, a, ell, lambda, 0.0, static_cast<int>(b.r.size())};
+      }
+    }
+}
+
+}  // namespace
+
 std::shared_ptr<const IsotropicCovariance> matched_covariance(const WallForceField& field,
                                                               const CorrelationOptions& options,
-                                                              const std::string& label, const std::string& model) {
-  if (model != "exponential" && model != "tabulated")
-    throw InputError("--match-model: must be exponential or tabulated, not '" + model + "'");
+                                                              const std::string& label, const std::string& model,
+                                                              MatchedFit* fit, const GaussianMarginalMap* gaussian_level) {
+  const std::vector<std::string> families = {"exponential", "oscillation", "hyperuniform"};
+  const bool known = model == "auto" || model == "tabulated" ||
+                     std::find(families.begin(), families.end(), model) != families.end();
+  if (!known)
+    throw InputError("--match-model: must be auto, exponential, oscillation, hyperuniform or tabulated, not '" +
+                     model + "'");
   const double mu = field.forces.mean();
   const double var = (field.forces.array() - mu).square().mean();
   if (!(var > 0)) throw InputError(label + ": the field's forces have no variance; nothing to match");
-  const auto bins = correlation_function({field}, options);
-  std::vector<double> r, rho, w;
-  for (const auto& b : bins) {
-    if (b.pairs == 0 || !std::isfinite(b.c)) continue;
-    r.push_back(b.r_star * field.wall.r_max);
-    rho.push_back((b.c - 1.0) * mu * mu / var);
-    w.push_back(static_cast<double>(b.pairs));
+  const double scale = mu * mu / var;
+  const auto corr = correlation_function({field}, options);
+  Bins b;
+  for (const auto& c : corr) {
+    if (c.pairs == 0 || !std::isfinite(c.c)) continue;
+    b.r.push_back(c.r_star * field.wall.r_max);
+    b.rho.push_back((c.c - 1.0) * scale);
+    const double se = c.c_stderr * scale;
+    b.w.push_back(std::isfinite(se) && se > 0 ? 1.0 / (se * se) : static_cast<double>(c.pairs));
   }
-  if (r.empty()) throw InputError(label + ": no pair of contacts within --match-max; cannot estimate C(r)");
+  if (b.r.empty()) throw InputError(label + ": no pair of contacts within --match-max; cannot estimate C(r)");
+  int infeasible = 0;
+  if (gaussian_level) {
+    for (size_t k = 0; k < b.r.size(); ++k) {
+      bool feasible = true;
+      double rz = gaussian_level->gaussian_correlation(std::clamp(b.rho[k], -1.0, 1.0), &feasible);
+      if (!feasible) {
+        rz = -1.0;
+        ++infeasible;
+      }
+      const double e = 1e-4, lo = std::max(-1.0, rz - e), hi = std::min(1.0, rz + e);
+      const double slope = (gaussian_level->output_correlation(hi) - gaussian_level->output_correlation(lo)) / (hi - lo);
+      b.rho[k] = rz;
+      b.w[k] *= slope * slope;  // SE(ρ_Z) = SE(ρ̂) / g'(ρ_Z)
+    }
+  }
+  const std::string level = gaussian_level ? "gaussian-level " : "";
   if (model == "tabulated") {
     std::vector<double> tr{0.0}, tc{1.0};
-    for (size_t k = 0; k < r.size(); ++k)
-      if (r[k] > tr.back()) tr.push_back(r[k]), tc.push_back(rho[k]);
+    for (size_t k = 0; k < b.r.size(); ++k)
+      if (b.r[k] > tr.back()) tr.push_back(b.r[k]), tc.push_back(b.rho[k]);
     tr.push_back(std::max(options.corr_max * field.wall.r_max, tr.back() * 1.01));
     tc.push_back(0.0);
     // Resolution 4 bins: the default FFT spacing (resolution / 8) is half a bin.
-    return std::make_shared<TabulatedCovariance>(tr, tc, "matched-tabulated(" + label + ")",
+    return std::make_shared<TabulatedCovariance>(tr, tc, level + "matched-tabulated(" + label + ")",
                                                  4 * options.corr_bin * field.wall.r_max);
   }
-  double best_sse = INFINITY, best_a = 0, best_l = 0;
-  for (int k = 0; k < 400; ++k) {
-    const double ell = 0.05 * std::pow(2000.0, k / 399.0) * field.wall.r_max;
-    double se = 0, ee = 0;
-    for (size_t i = 0; i < r.size(); ++i) {
-      const double e = std::exp(-r[i] / ell);
-      se += w[i] * rho[i] * e;
-      ee += w[i] * e * e;
-    }
-    const double a = ee > 0 ? std::clamp(se / ee, 0.0, 1.0) : 0.0;
-    double sse = 0;
-    for (size_t i = 0; i < r.size(); ++i) sse += w[i] * std::pow(rho[i] - a * std::exp(-r[i] / ell), 2);
-    if (sse < best_sse) best_sse = sse, best_a = a, best_l = ell;
-  }
-  if (!(best_a > 1e-6))
+  MatchedFit best;
+  double best_chi2 = INFINITY;
+  for (const auto& f : families)
+    if (model == "auto" || model == f) search_family(b, f, field.wall.r_max, best, best_chi2);
+  if (!(best.amplitude > 1e-6))
     throw InputError(label + ": the fitted correlation amplitude is 0 (no spatial correlation to match; use shuffle)");
+  const int dof = std::max(1, static_cast<int>(b.r.size()) - (best.family == "oscillation" ? 3 : 2));
+  best.chi2_per_dof = best_chi2 / dof;
+  best.gaussian_level = gaussian_level != nullptr;
+  best.infeasible_bins = infeasible;
+  if (fit) *fit = best;
   CovarianceSpec s;
-  s.family = "exponential";
-  s.variance = best_a;
-  s.length = best_l;
+  s.family = best.family;
+  s.variance = best.amplitude;
+  s.length = best.length;
+  if (best.family == "oscillation") s.wavelength = best.wavelength;
+  if (best.family == "hyperuniform") s.alpha = 2.0;
   std::ostringstream name;
   name.precision(4);
-  name << "matched(" << label << ": " << best_a << " exp(-r/" << best_l << ") + nugget " << 1 - best_a << ")";
-  return std::make_shared<NuggetCovariance>(make_covariance(s), 1.0 - best_a, name.str());
+  name << level << "matched(" << label << ": " << best.amplitude << " " << best.family << "(l=" << best.length;
+  if (best.family == "oscillation") name << ", lambda=" << best.wavelength;
+  name << ") + nugget " << 1 - best.amplitude << "; chi2/dof " << best.chi2_per_dof;
+  if (infeasible > 0) name << "; " << infeasible << " bins below the marginal's g(-1), clipped";
+  name << ")";
+  return std::make_shared<NuggetCovariance>(make_covariance(s), 1.0 - best.amplitude, name.str());
 }
 
 }  // namespace granforce

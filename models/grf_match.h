@@ -1,32 +1,56 @@
 // --match: the correlation of a given field (a DEM wall) as a target covariance for the GRF.
 // The estimator is the reference paper's C(r) = <f_i f_j(r)> / (<f_i><f_j(r)>) (src/correlation.h);
 // with μ, σ² the field's force mean and variance, the normalised correlation at the bin centres is
-//   ρ̂(r_k) = (C(r_k) - 1) μ² / σ²            (bins without pairs are skipped).
-// A measured ρ̂ is noisy and not positive definite as it stands, so the default model is a fit:
-//   exponential   ρ(r) = a exp(-r/ℓ) for r > 0, ρ(0) = 1   (nugget 1 - a: uncorrelated point noise)
-//                 weighted least squares over the bins (weights = pair counts), ℓ on a log grid
-//                 0.05 … 100 r_max (400 points), a in closed form clamped to [0, 1]; positive
-//                 definite for every (a, ℓ).
+//   ρ̂(r_k) = (C(r_k) - 1) μ² / σ²,   its standard error s_k = SE(C_k) μ²/σ²   (empty bins skipped).
+// A measured ρ̂ is noisy and not positive definite as it stands, so the default is a fit of
+//   ρ(r) = a g(r) for r > 0, ρ(0) = 1   (nugget 1 - a: uncorrelated point noise, 0 <= a <= 1)
+// with g = C/σ² of one positive-definite family of models/grf_covariance.h:
+//   exponential   g = exp(-r/ℓ)                       positive correlation decaying with r;
+//   oscillation   g = exp(-r²/2ℓ²) J0(2π r/λ)         anti-correlated shells (DEM walls: forces of
+//                                                      neighbouring contacts are anti-correlated);
+//   hyperuniform  g = (1 - r²/2ℓ²) exp(-r²/2ℓ²)       (α = 2) a negative lobe with ∫ρ d²x = 1 - a.
+// Weighted least squares, weights 1/s_k² (pair counts where a bin has no error), the shape
+// parameters on log grids (ℓ 0.05 … 100 r_max; λ 0.5 … 40 r_max), a in closed form clamped to
+// [0, 1]. "auto" (the default) takes the family of least χ²; every choice is positive definite.
 //   tabulated     ρ̂ itself, linear between bin centres, ρ(0) = 1, 0 at corr_max; the GRF methods
 //                 then decide (and say) whether it is positive definite.
-// Together with the field's empirical marginal (EmpiricalPdf) this is the GRF surrogate "like the
-// DEM, but a Gaussian copula".
+// With `gaussian_level` (the marginal map of the surrogate's target PDF), each ρ̂_k is first taken
+// to the Gaussian field's level, ρ_Z = g⁻¹(ρ̂_k) (models/marginal_transform.h; its error divided
+// by g'(ρ_Z)), and the family is fitted there: the result is the Gaussian field's covariance, to be
+// used without pre-warping. Pre-warping a fitted output-level model pointwise can break positive
+// definiteness (a negative lobe under a skewed marginal does), fitting at the Gaussian level
+// cannot. Together with the field's empirical marginal (EmpiricalPdf) this is the GRF surrogate
+// "like the DEM, but a Gaussian copula".
 #pragma once
 
 #include <memory>
 #include <string>
 
 #include "models/grf_covariance.h"
+#include "models/marginal_transform.h"
 #include "src/correlation.h"
 #include "src/wall_force_field.h"
 
 namespace granforce {
 
+// The fit's outcome, for reports: family, a, ℓ, λ and χ²/dof of the weighted fit.
+struct MatchedFit {
+  std::string family;
+  double amplitude = 0, length = 0, wavelength = 0;
+  double chi2_per_dof = 0;
+  int bins = 0;
+  bool gaussian_level = false;
+  int infeasible_bins = 0;  // ρ̂ below g(-1): clipped to ρ_Z = -1
+};
+
 // InputError naming `label` if the field has no force variance, no bin has pairs, the model is
-// unknown, or the fitted amplitude a is 0 (no correlation to match: use shuffle).
+// unknown, or the fitted amplitude a is 0 (no correlation to match: use shuffle). `fit`, when
+// given, receives the chosen fit (model != tabulated).
 std::shared_ptr<const IsotropicCovariance> matched_covariance(const WallForceField& field,
                                                               const CorrelationOptions& options,
                                                               const std::string& label,
-                                                              const std::string& model = "exponential");
+                                                              const std::string& model = "auto",
+                                                              MatchedFit* fit = nullptr,
+                                                              const GaussianMarginalMap* gaussian_level = nullptr);
 
 }  // namespace granforce

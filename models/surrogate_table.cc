@@ -52,8 +52,14 @@ std::unique_ptr<ForceFieldGenerator> make_grf(const GeneratorOptions& o) {
     CorrelationOptions c;
     c.corr_bin = o.get_double("match-bin");
     c.corr_max = o.get_double("match-max");
-    cov = matched_covariance(field, c, match, o.get_string("match-model"));
     if (marginal.empty()) g.marginal = std::make_shared<EmpiricalPdf>(field.forces, match);
+    else if (marginal != "empirical") g.marginal = pdf_from(marginal, o);
+    // With a known marginal and pre-warping asked for, fit at the Gaussian level (see grf_match.h)
+    // and generate without pre-warping: the output then has the matched correlation.
+    std::shared_ptr<const GaussianMarginalMap> map;
+    if (g.prewarp && g.marginal) map = std::make_shared<GaussianMarginalMap>(g.marginal);
+    cov = matched_covariance(field, c, match, o.get_string("match-model"), nullptr, map.get());
+    if (map) g.prewarp = false;
   } else {
     CovarianceSpec s;
     s.family = o.get_string("covariance");
@@ -65,7 +71,7 @@ std::unique_ptr<ForceFieldGenerator> make_grf(const GeneratorOptions& o) {
   }
   if (marginal.empty() && match.empty()) marginal = "qmodel";
   if (marginal == "empirical") g.marginal = nullptr;  // the layout's own forces
-  else if (!marginal.empty()) g.marginal = pdf_from(marginal, o);
+  else if (!marginal.empty() && match.empty()) g.marginal = pdf_from(marginal, o);
   return std::make_unique<GrfGenerator>(cov, g);
 }
 
@@ -86,8 +92,9 @@ std::vector<GeneratorEntry> surrogate_generator_entries() {
       {"marginal", "qmodel|fitted|uniform|empirical (layout's forces) [default qmodel; with --match: the "
                    "matched field's]", ""},
       {"match", "FILE: take C(r) (and the marginal) of this field", ""},
-      {"match-model", "--match: exponential (fit a exp(-r/l) + nugget) | tabulated (the estimate itself)",
-       "exponential"},
+      {"match-model", "--match: auto (best of the fits) | exponential | oscillation | hyperuniform (fit a g(r) "
+                      "+ nugget) | tabulated (the estimate itself)",
+       "auto"},
       {"match-bin", "--match: C(r) bin width in r_max", "0.5"},
       {"match-max", "--match: largest r in r_max", "20"},
   };

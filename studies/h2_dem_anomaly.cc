@@ -2,7 +2,8 @@
 //
 // Provenance: one DEM packing (dem::make_packing: N = 8000, 20000 with --scale; ν = 0.68, linear
 // spring-dashpot, growth protocol, FIRE relaxation to Ekin/Epot <= 1e-7, seed --seed) gives six
-// wall fields; two smaller packings (N/4, ν = 0.64 and 0.70, same seed) give the density series of
+// wall fields; a second, larger one (--large, default N = 20000; 50000 with --scale) repeats the
+// exponent scan at the paper's other size; two smaller packings (N/4, ν = 0.64 and 0.70, same seed) give the density series of
 // Fig. 8. Packings are cached in CACHE/dem-*/ (--cache, default OUT) and reused when their options match.
 //   Fig. 1: p(f*) of all wall forces (each wall normalised by its own mean), eq. (2) and q-model fits
 //           by the Ceres fitter (Poisson deviance), with the quality factor.
@@ -82,17 +83,19 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   int threads = 2, bootstrap = 1000;
   bool scale = false;
-  long particles = 0;
+  long particles = 0, large = -1;
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
   app.add_option("--seed", seed, "DEM and bootstrap seed")->capture_default_str();
   app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--particles", particles, "N of the main packing (default 8000; 20000 with --scale)");
   app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();
-  app.add_flag("--scale", scale, "bigger run: N = 20000");
+  app.add_option("--large", large, "N of the second packing (default 20000; 50000 with --scale; 0: none)");
+  app.add_flag("--scale", scale, "bigger run: N = 20000 and 50000");
   CLI11_PARSE(app, argc, argv);
   try {
     if (particles == 0) particles = scale ? 20000 : 8000;
+    if (large < 0) large = scale ? 50000 : 20000;
     if (cache.empty()) cache = out;
     ensure_directory(out);
     StudyReport report("h2_dem_anomaly", "H2: the DEM anomaly (the paper's figures)",
@@ -107,6 +110,7 @@ int main(int argc, char** argv) {
     const auto& walls = main_packing.walls;
     const double length = mean_wall_length(walls);
     report.parameters() = {{"seed", seed},           {"threads", threads},   {"particles", particles},
+                           {"large_particles", large},
                            {"volume_fraction", 0.68}, {"law", o.law.law},     {"relax", o.relax},
                            {"bootstrap", bootstrap},  {"packing", main_packing.dir},
                            {"packing_reused", main_packing.reused}, {"wall_length_rmax", length}};
@@ -182,6 +186,24 @@ int main(int argc, char** argv) {
     report.paragraph("Exponents on the DEM walls (wall length L = " + std::to_string(length) + " r_max):");
     report.table(exponent_scan_markdown(scan));
 
+    // The second size: the same scan on a larger packing (the paper's N = 20000).
+    std::vector<ExponentScanRow> scan_large;
+    if (large > 0) {
+      dem::DemOptions ol = o;
+      ol.particles = large;
+      const auto big = studies::study_packing(cache, ol);
+      const double allowed_big = largest_allowed_r_max(big.walls);
+      std::vector<double> rl;
+      for (double r : {4.0, 6.0, 8.0})
+        if (r <= allowed_big) rl.push_back(r);
+      scan_large = exponent_scan(big.walls, "DEM N=" + std::to_string(large), rl, {CellEstimator::paper}, a);
+      write_text(out + "/exponents_large.csv", exponent_scan_csv(scan_large));
+      report.paragraph("Exponents on the walls of the N = " + std::to_string(large) + " packing (" + big.dir +
+                       ", wall length L = " + std::to_string(mean_wall_length(big.walls)) + " r_max), paper estimator:");
+      report.table(exponent_scan_markdown(scan_large));
+      report.results()["large_packing"] = {{"particles", large}, {"packing", big.dir}, {"dem", big.dem_summary}};
+    }
+
     // The paper's "faked" forces: iid uniform and shuffled forces on the same positions.
     ComparisonOptions co;
     co.analysis = a;
@@ -234,17 +256,21 @@ int main(int argc, char** argv) {
 
     // Verdicts.
     Json jscan = Json::array();
-    for (const auto& r : scan) {
-      jscan.push_back({{"estimator", r.estimator}, {"r_max_cells", r.r_max_cells}, {"r_max_over_l", r.r_max_over_l()},
+    std::vector<std::pair<long, const ExponentScanRow*>> all_rows;
+    for (const auto& r : scan) all_rows.emplace_back(particles, &r);
+    for (const auto& r : scan_large) all_rows.emplace_back(large, &r);
+    for (const auto& [n_part, rp] : all_rows) {
+      const auto& r = *rp;
+      jscan.push_back({{"particles", n_part}, {"estimator", r.estimator}, {"r_max_cells", r.r_max_cells}, {"r_max_over_l", r.r_max_over_l()},
                        {"error", r.error}, {"n_delta", {r.analysis.n_delta.value, r.analysis.n_delta.ci_low, r.analysis.n_delta.ci_high}},
                        {"sigma_r", {r.analysis.sigma_r.value, r.analysis.sigma_r.ci_low, r.analysis.sigma_r.ci_high}}});
       if (r.estimator != "paper" || !r.error.empty()) continue;
-      char q[160];
-      std::snprintf(q, sizeof q, "Paper estimator, R*_max = %g (R_max/L = %.3f): does the DEM's n(δ) exponent's 95 %% CI exclude -2?",
-                    r.r_max_cells, r.r_max_over_l());
+      char q[200];
+      std::snprintf(q, sizeof q, "N = %ld, paper estimator, R*_max = %g (R_max/L = %.3f): does the DEM's n(δ) exponent's 95 %% CI exclude -2?",
+                    n_part, r.r_max_cells, r.r_max_over_l());
       report.verdict(q, excludes(r.analysis.n_delta, -2), "s = " + format_estimate(r.analysis.n_delta));
-      std::snprintf(q, sizeof q, "Paper estimator, R*_max = %g (R_max/L = %.3f): does the DEM's σ exponent's 95 %% CI exclude -1?",
-                    r.r_max_cells, r.r_max_over_l());
+      std::snprintf(q, sizeof q, "N = %ld, paper estimator, R*_max = %g (R_max/L = %.3f): does the DEM's σ exponent's 95 %% CI exclude -1?",
+                    n_part, r.r_max_cells, r.r_max_over_l());
       report.verdict(q, excludes(r.analysis.sigma_r, -1), "t = " + format_estimate(r.analysis.sigma_r));
     }
     report.results()["exponents"] = jscan;

@@ -391,6 +391,59 @@ TEST_CASE("GRF with --match: C(r) of a field with known correlation is recovered
   CHECK(sur.forces.mean() == Approx(field.forces.mean()).epsilon(0.15));
 }
 
+TEST_CASE("GRF with --match: an anti-correlated field is matched by a family with a negative lobe", "[stat][grf]") {
+  // Gaussian field with correlation exp(-r²/18) J0(2π r/4) (ℓ = 3, λ = 4: ρ_Z = -0.29 at r = 2.5),
+  // q-model marginal without pre-warping, so the output's correlation is g(ρ_Z) (the marginal map);
+  // fast method at h = 0.25, 3000 points over 100 x 100 (seed 81). As above, a bin's ρ̂ has a
+  // standard error ≈ 0.075, and the fit pools ~20 bins, so 0.2 at the three lags is > 2.7σ of a
+  // single bin (false-failure rate < 1e-2 for the three together, less since the fit averages).
+  const auto layout = random_layout(3000, 100.0, 81);
+  CovarianceSpec s;
+  s.family = "oscillation";
+  s.length = 3.0;
+  s.wavelength = 4.0;
+  const auto gauss = make_covariance(s);
+  GrfOptions o;
+  o.method = "fast";
+  o.fft.spacing = 0.25;
+  o.prewarp = false;
+  o.marginal = std::make_shared<QModelPdf>(1.8);
+  const GaussianMarginalMap map(o.marginal);
+  auto truth = [&](double r) { return map.output_correlation((*gauss)(r)); };
+  Rng rng = make_stream(82, 0);
+  const WallForceField field = GrfGenerator(make_covariance(s), o).sample(layout, rng);
+  CorrelationOptions c;
+  c.corr_bin = 0.5;
+  c.corr_max = 15;
+  MatchedFit fit;
+  const auto matched = matched_covariance(field, c, "field", "auto", &fit);
+  INFO("chosen " << fit.family << " a = " << fit.amplitude << " l = " << fit.length << " lambda = " << fit.wavelength
+                 << " chi2/dof = " << fit.chi2_per_dof);
+  CHECK(fit.family != "exponential");
+  CHECK((*matched)(2.5) < 0.0);
+  for (double r : {1.25, 2.5, 3.75}) {
+    INFO("r = " << r << ": matched " << (*matched)(r) << ", target " << truth(r));
+    CHECK(std::abs((*matched)(r) - truth(r)) < 0.2);
+  }
+  // At the Gaussian level the fit recovers the Gaussian field's own correlation.
+  MatchedFit gfit;
+  const auto zlevel = matched_covariance(field, c, "field", "auto", &gfit, &map);
+  CHECK(gfit.gaussian_level);
+  for (double r : {1.25, 2.5, 3.75}) {
+    INFO("r = " << r << ": Gaussian-level match " << (*zlevel)(r) << ", Gaussian truth " << (*gauss)(r));
+    CHECK(std::abs((*zlevel)(r) - (*gauss)(r)) < 0.2);
+  }
+  // A fit restricted to the exponential family cannot follow the lobe: its amplitude is clamped
+  // at 0 or it misses ρ(2.5) by far more.
+  try {
+    const auto e = matched_covariance(field, c, "field", "exponential");
+    CHECK(std::abs((*e)(2.5) - truth(2.5)) > 0.2);
+  } catch (const InputError&) {
+    SUCCEED("exponential fit has no positive amplitude");
+  }
+  CHECK_THROWS_AS(matched_covariance(field, c, "field", "spline"), InputError);
+}
+
 TEST_CASE("nugget covariance: exact and fast methods put the nugget on the points only", "[stat][grf]") {
   // 0.6 exp(-r/3) + nugget 0.4 on 300 points; M = 4000 realisations each, 5 lags, 4σ (+ stated
   // error for the fast method): whole-test false-failure rate < 1e-3.
