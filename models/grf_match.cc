@@ -28,6 +28,8 @@ double fit_amplitude(const Bins& b, const std::vector<double>& g, double& a) {
   return chi2;
 }
 
+// The families' shapes g = C/σ² in closed form (the same formulas as models/grf_covariance.h; the
+// chosen fit is built with make_covariance), so the grid search needs no covariance objects.
 // Grid search of one family; updates `best` when it finds a lower χ².
 void search_family(const Bins& b, const std::string& family, double r_unit, MatchedFit& best, double& best_chi2) {
   std::vector<double> lengths, wavelengths{0.0};
@@ -36,22 +38,26 @@ void search_family(const Bins& b, const std::string& family, double r_unit, Matc
     wavelengths.clear();
     for (int k = 0; k < 60; ++k) wavelengths.push_back(0.5 * std::pow(80.0, k / 59.0) * r_unit);
   }
-  std::vector<double> g(b.r.size());
+  const size_t m = b.r.size();
+  // J0(2π r_k/λ) once per wavelength.
+  std::vector<std::vector<double>> j0(wavelengths.size(), std::vector<double>(m, 1.0));
+  if (family == "oscillation")
+    for (size_t q = 0; q < wavelengths.size(); ++q)
+      for (size_t i = 0; i < m; ++i) j0[q][i] = std::cyl_bessel_j(0.0, 2.0 * M_PI * b.r[i] / wavelengths[q]);
+  std::vector<double> g(m);
   for (double ell : lengths)
-    for (double lambda : wavelengths) {
-      CovarianceSpec s;
-      s.family = family;
-      s.length = ell;
-      if (family == "oscillation") s.wavelength = lambda;
-      if (family == "hyperuniform") s.alpha = 2.0;
-      const auto cov = make_covariance(s);
-      const double c0 = (*cov)(0.0);
-      for (size_t i = 0; i < b.r.size(); ++i) g[i] = (*cov)(b.r[i]) / c0;
+    for (size_t q = 0; q < wavelengths.size(); ++q) {
+      for (size_t i = 0; i < m; ++i) {
+        const double u = b.r[i] / ell, h = 0.5 * u * u;
+        if (family == "exponential") g[i] = std::exp(-u);
+        else if (family == "oscillation") g[i] = std::exp(-h) * j0[q][i];
+        else g[i] = (1.0 - h) * std::exp(-h);  // hyperuniform, α = 2
+      }
       double a = 0;
       const double chi2 = fit_amplitude(b, g, a);
       if (chi2 < best_chi2) {
         best_chi2 = chi2;
-        best = {family, a, ell, lambda, 0.0, static_cast<int>(b.r.size())};
+        best = {family, a, ell, wavelengths[q], 0.0, static_cast<int>(m)};
       }
     }
 }

@@ -56,8 +56,12 @@ std::unique_ptr<ForceFieldGenerator> make_grf(const GeneratorOptions& o) {
     else if (marginal != "empirical") g.marginal = pdf_from(marginal, o);
     // With a known marginal and pre-warping asked for, fit at the Gaussian level (see grf_match.h)
     // and generate without pre-warping: the output then has the matched correlation.
+    // (marginal "empirical", the layout's own forces, is unknown until sampling; its map is taken
+    // from the matched field's forces, exact when the layout is that field, as in H3.)
     std::shared_ptr<const GaussianMarginalMap> map;
     if (g.prewarp && g.marginal) map = std::make_shared<GaussianMarginalMap>(g.marginal);
+    if (g.prewarp && marginal == "empirical")
+      map = std::make_shared<GaussianMarginalMap>(std::make_shared<EmpiricalPdf>(field.forces, match));
     cov = matched_covariance(field, c, match, o.get_string("match-model"), nullptr, map.get());
     if (map) g.prewarp = false;
   } else {

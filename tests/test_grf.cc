@@ -421,6 +421,16 @@ TEST_CASE("GRF with --match: an anti-correlated field is matched by a family wit
                  << " chi2/dof = " << fit.chi2_per_dof);
   CHECK(fit.family != "exponential");
   CHECK((*matched)(2.5) < 0.0);
+  // The search's closed-form shapes are the families of grf_covariance.h: the built covariance
+  // is a g(r) with the reported a, ℓ, λ.
+  CovarianceSpec chosen;
+  chosen.family = fit.family;
+  chosen.length = fit.length;
+  chosen.wavelength = fit.wavelength > 0 ? fit.wavelength : chosen.wavelength;
+  chosen.alpha = 2.0;
+  const auto shape = make_covariance(chosen);
+  for (double r : {0.7, 1.9, 4.1})
+    CHECK((*matched)(r) == Approx(fit.amplitude * (*shape)(r) / (*shape)(0.0)).epsilon(1e-6));
   for (double r : {1.25, 2.5, 3.75}) {
     INFO("r = " << r << ": matched " << (*matched)(r) << ", target " << truth(r));
     CHECK(std::abs((*matched)(r) - truth(r)) < 0.2);
