@@ -1,7 +1,7 @@
 // H4 finite size: is the n ∝ δ^-1.5 anomaly a finite-wall effect (the paper's open question)?
 //
 // Provenance: DEM packings (dem::make_packing: ν = 0.68, linear spring-dashpot, growth, FIRE to
-// Ekin/Epot <= 1e-7, seed --seed) at N = 2000 and 8000 (default; 20000 and 100000 added with
+// Ekin/Epot <= 1e-7, seed --seed) at N = 2000, 8000 and 20000 (default; 100000 added with
 // --scale), or the packings given by --from DIR... (directories with wall-*.csv and summary.json,
 // e.g. from `granforce dem` or `granforce import lammps`). Packings are cached in CACHE/dem-*/
 // (--cache, default OUT) and reused when their options match. On each packing's six walls the
@@ -67,14 +67,14 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
   app.add_option("--seed", seed, "DEM, shuffle and bootstrap seed")->capture_default_str();
   app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--sizes", sizes, "particle numbers (default 2000 8000; --scale adds 20000 100000)");
+  app.add_option("--sizes", sizes, "particle numbers (default 2000 8000 20000; --scale adds 100000)");
   app.add_option("--from", from, "packing directories (wall-*.csv, summary.json) instead of DEM runs")->check(CLI::ExistingDirectory);
   app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();
   app.add_flag("--scale", scale, "bigger run: N up to 100000");
   CLI11_PARSE(app, argc, argv);
   try {
     if (cache.empty()) cache = out;
-    if (sizes.empty()) sizes = scale ? std::vector<long>{2000, 8000, 20000, 100000} : std::vector<long>{2000, 8000};
+    if (sizes.empty()) sizes = scale ? std::vector<long>{2000, 8000, 20000, 100000} : std::vector<long>{2000, 8000, 20000};
     ensure_directory(out);
     StudyReport report("h4_finite_size", "H4: finite size",
                        "The anomaly (s > -2, t < -1) is a finite-wall effect: it shrinks as N grows at fixed R_max/L "

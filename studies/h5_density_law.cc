@@ -2,7 +2,7 @@
 // correlations change with the volume fraction ν and with the contact law?
 //
 // Provenance: DEM packings (dem::make_packing: growth protocol, FIRE to Ekin/Epot <= 1e-7, seed
-// --seed, N = 2000 by default, --particles to change, 8000 with --scale): linear spring-dashpot at
+// --seed, N = 8000 by default as in the paper, --particles to change, 20000 with --scale): linear spring-dashpot at
 // ν in {0.64, 0.66, 0.68, 0.70} (--scale adds 0.72, 0.74), Hertz and hysteretic (Walton-Braun,
 // k2 = 2 k1) at ν = 0.68. Cached in CACHE/dem-*/ (--cache, default OUT).
 // Per packing: the eq. (2) fit and the q-model's C of all wall forces (src/fit fit_dem_directory:
@@ -50,15 +50,15 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
   app.add_option("--seed", seed, "DEM, fit and bootstrap seed")->capture_default_str();
   app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--particles", particles, "N per packing (default 2000; 8000 with --scale)");
+  app.add_option("--particles", particles, "N per packing (default 8000; 20000 with --scale)");
   app.add_option("--nu", nus, "volume fractions of the linear-law series");
   app.add_option("--forces", forces, "forces fitted: walls, bulk or both")->capture_default_str();
   app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();
-  app.add_flag("--scale", scale, "bigger run: N = 8000, ν up to 0.74");
+  app.add_flag("--scale", scale, "bigger run: N = 20000, ν up to 0.74");
   CLI11_PARSE(app, argc, argv);
   try {
     if (cache.empty()) cache = out;
-    if (particles == 0) particles = scale ? 8000 : 2000;
+    if (particles == 0) particles = scale ? 20000 : 8000;
     if (nus.empty()) nus = scale ? std::vector<double>{0.64, 0.66, 0.68, 0.70, 0.72, 0.74} : std::vector<double>{0.64, 0.66, 0.68, 0.70};
     ensure_directory(out);
     StudyReport report("h5_density_law", "H5: density and contact law",
