@@ -4,7 +4,9 @@
 // spring-dashpot, growth protocol, FIRE relaxation to Ekin/Epot <= 1e-7, seed --seed) gives six
 // wall fields; a second, larger one (--large, default N = 20000; 50000 with --scale) repeats the
 // exponent scan at the paper's other size; two smaller packings (N/4, ν = 0.64 and 0.70, same seed) give the density series of
-// Fig. 8. Packings are cached in CACHE/dem-*/ (--cache, default OUT) and reused when their options match.
+// Fig. 8. Packings are cached in CACHE/dem-*/ (--cache, default OUT) and reused when their options match;
+// --from DIR takes the main packing's walls from an existing directory instead (`granforce dem` or
+// `granforce import lammps` output, e.g. a LAMMPS packing too large for this machine).
 //   Fig. 1: p(f*) of all wall forces (each wall normalised by its own mean), eq. (2) and q-model fits
 //           by the Ceres fitter (Poisson deviance), with the quality factor.
 //   Fig. 5: PDFs of P_j/μ_P at R* = 1, 2.5, 5 (paper estimator, R*_max = 5), linear and log, with
@@ -79,13 +81,14 @@ std::string pressure_pdfs_csv(const CellSamples& s, const std::vector<double>& w
 
 int main(int argc, char** argv) {
   CLI::App app{"H2: the paper's figures (1, 5-8) and the anomaly's verdicts from DEM wall fields"};
-  std::string out = "out/h2_dem_anomaly", cache;
+  std::string out = "out/h2_dem_anomaly", cache, from;
   std::uint64_t seed = 1;
   int threads = 2, bootstrap = 1000;
   bool scale = false;
   long particles = 0, large = -1;
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
+  app.add_option("--from", from, "existing packing directory (wall-*.csv, summary.json) for the main packing");
   app.add_option("--seed", seed, "DEM and bootstrap seed")->capture_default_str();
   app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--particles", particles, "N of the main packing (default 8000; 20000 with --scale)");
@@ -106,14 +109,23 @@ int main(int argc, char** argv) {
     o.volume_fraction = 0.68;
     o.seed = seed;
     o.threads = threads;
-    const auto main_packing = studies::study_packing(cache, o);
+    const auto main_packing = from.empty() ? studies::study_packing(cache, o) : studies::load_packing_dir(from);
+    if (!from.empty()) {  // N of the given packing, for labels (0 when its summary does not say)
+      std::ifstream js(from + "/summary.json");
+      const Json j = Json::parse(js, nullptr, false);
+      particles = 0;
+      if (!j.is_discarded() && j.contains("particles")) particles = j["particles"].get<long>();
+      else if (!j.is_discarded() && j.contains("results") && j["results"].contains("particles"))
+        particles = j["results"]["particles"].get<long>();
+    }
     const auto& walls = main_packing.walls;
     const double length = mean_wall_length(walls);
     report.parameters() = {{"seed", seed},           {"threads", threads},   {"particles", particles},
                            {"large_particles", large},
                            {"volume_fraction", 0.68}, {"law", o.law.law},     {"relax", o.relax},
                            {"bootstrap", bootstrap},  {"packing", main_packing.dir},
-                           {"packing_reused", main_packing.reused}, {"wall_length_rmax", length}};
+                           {"packing_reused", main_packing.reused}, {"wall_length_rmax", length},
+                           {"from", from}};
 
     // Fig. 1: force PDF with the eq. (2) and q-model fits.
     std::size_t nfiles = 0;

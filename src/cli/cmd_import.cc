@@ -49,6 +49,9 @@ void add_import_command(CLI::App& app) {
     Json j = summary_head("import lammps");
     j["inputs"] = {{"dump", a->dump}, {"kn", a->kn}, {"walls", a->walls}, {"seed", a->seed}};
     j["results"] = dem::stats_to_json(s);
+    // Top-level copies, as `granforce dem` writes them (fit-table and the studies read these).
+    j["particles"] = s.particles;
+    j["volume_fraction"] = s.volume_fraction;
     write_json(a->out + "/summary.json", j);
     std::fprintf(stderr, "import: %ld particles, nu = %.5f, wall forces", s.particles, s.volume_fraction);
     for (const auto& w : s.walls) std::fprintf(stderr, " %s=%.10g", w.name.c_str(), w.force);
