@@ -347,7 +347,7 @@ class Engine {
     nbr_.resize(static_cast<std::size_t>(nbr_start_[n_]));
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (int i = 0; i < n_; ++i)
-      std::copy_n(&nbr_scratch_[static_cast<std::size_t>(i) * cap_], nbr_count_[i], &nbr_[nbr_start_[i]]);
+      std::copy_n(nbr_scratch_.data() + static_cast<std::size_t>(i) * cap_, nbr_count_[i], nbr_.data() + nbr_start_[i]);
     // Chunks for compute_forces: at least `span` rows each (see the header), about 8 per thread
     // at most, and a fixed function of the list alone.
     long span = 1;
