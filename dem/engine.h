@@ -92,8 +92,15 @@ class Engine {
 
   // ---- results of the last compute_forces ----
   double epot() const { return epot_; }
-  // Mean force over all contacts, pairs and walls, rattlers included (a cheap convergence scale).
-  double mean_contact_force() const { return mean_contact_force_; }
+  // Mean elastic force over all contacts, pairs and walls, rattlers included: the scale of a cheap
+  // convergence bound, computed on demand (one pass over the list, outside the force loop).
+  double mean_contact_force() const {
+    double sum = 0;
+    long count = 0;
+    for_each_contact([&](int, int, double, double, double f) { sum += f, ++count; });
+    for_each_wall_contact([&](int, int, double, double f) { sum += f, ++count; });
+    return count > 0 ? sum / static_cast<double>(count) : 0.0;
+  }
   // max_i |F_i| over all particles.
   double max_net_force() const {
     double m2 = 0;
@@ -122,8 +129,7 @@ class Engine {
         double* spill = &spill_[static_cast<std::size_t>(c) * 3 * span];
         std::fill(spill, spill + 3 * span, 0.0);
         for (long i = b; i < e; ++i) fx_[i] = fy_[i] = fz_[i] = 0.0;
-        double ep = 0, maxov = 0, fsum = 0;
-        long fcount = 0;
+        double ep = 0, maxov = 0;
         double wf[6] = {0, 0, 0, 0, 0, 0};
         for (long i = b; i < e; ++i) {
           const double xi = x_[i], yi = y_[i], zi = z_[i], ri = r_[i];
@@ -163,8 +169,6 @@ class Engine {
             }
             ep += Law::energy(params_, delta, hist);
             if (delta > maxov) maxov = delta;
-            fsum += f;
-            ++fcount;
           }
           // Six walls: n points from the wall into the box.
           const double gap[6] = {xi - lo0, hi0 - xi, yi - lo1, hi1 - yi, zi - lo2, hi2 - zi};
@@ -185,8 +189,6 @@ class Engine {
             wf[w] += f;
             ep += Law::energy(params_, delta, hist);
             if (delta > maxov) maxov = delta;
-            fsum += f;
-            ++fcount;
           }
           fx_[i] += fxi + fw[0];
           fy_[i] += fyi + fw[1];
@@ -196,8 +198,6 @@ class Engine {
         out[0] = ep;
         out[1] = maxov;
         for (int w = 0; w < 6; ++w) out[2 + w] = wf[w];
-        out[8] = fsum;
-        out[9] = static_cast<double>(fcount);
       }
       // After the barrier every chunk is done: add each chunk's spill to the next chunk's rows.
 #pragma omp for schedule(dynamic, 1)
@@ -214,16 +214,12 @@ class Engine {
     epot_ = 0;
     max_overlap_ = 0;
     wall_force_.fill(0.0);
-    double fsum = 0, fcount = 0;
     for (int c = 0; c < nchunks; ++c) {
       const double* in = &chunk_scalars_[static_cast<std::size_t>(c) * kPartialStride];
       epot_ += in[0];
       max_overlap_ = std::max(max_overlap_, in[1]);
       for (int w = 0; w < 6; ++w) wall_force_[w] += in[2 + w];
-      fsum += in[8];
-      fcount += in[9];
     }
-    mean_contact_force_ = fcount > 0 ? fsum / fcount : 0.0;
   }
 
   // Σ ½ m v², summed per thread then in thread order.
@@ -437,7 +433,7 @@ class Engine {
   }
 
  private:
-  static constexpr std::size_t kPartialStride = 16;  // 10 used; padded against false sharing
+  static constexpr std::size_t kPartialStride = 16;  // 8 used; padded against false sharing
   static constexpr long kMaxChunks = 64;              // independent of the thread count
 
   static std::uint64_t pair_key(long a, long b) {
@@ -478,7 +474,7 @@ class Engine {
   int nchunks_ = 1;
   std::vector<double> spill_;          // per chunk: reaction forces on the next span_ slots
   std::vector<double> chunk_scalars_;  // per chunk: energy, max overlap, six wall forces
-  double epot_ = 0, max_overlap_ = 0, mean_contact_force_ = 0;
+  double epot_ = 0, max_overlap_ = 0;
   std::array<double, 6> wall_force_{};
   long rebuilds_ = 0;
 };

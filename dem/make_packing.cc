@@ -519,9 +519,11 @@ class Runner {
           fail("FIRE: potential energy grew from " + fmt_g(e_start, 8) + " to " + fmt_g(engine_.epot(), 8));
         // The full analysis (rattlers, residual) only once the cheap bound over all particles
         // is close: it is serial and costs about as much as ten steps.
-        const double mean_f = engine_.mean_contact_force();
-        const bool near = opt_.residual <= 0 || (mean_f > 0 && engine_.max_net_force() <= 4.0 * opt_.residual * mean_f);
-        if (last_ratio_ <= opt_.epsilon && near) {
+        auto near = [&] {
+          const double mean_f = engine_.mean_contact_force();
+          return opt_.residual <= 0 || (mean_f > 0 && engine_.max_net_force() <= 4.0 * opt_.residual * mean_f);
+        };
+        if (last_ratio_ <= opt_.epsilon && near()) {
           const auto a = analyse(engine_);
           last_residual_ = a.stats.force_balance_residual;
           if (opt_.residual <= 0 || last_residual_ <= opt_.residual) {

@@ -45,7 +45,7 @@ struct DemOptions {
   bool allow_unstable = false;
   double skin = 0;              // Verlet skin; 0: 0.3 r_min
   long growth_steps = 0;        // 0: 20000 (md) or 2500 (fire: a quicker squeeze left FIRE
-                                //    fewer steps, 10-14 k against 18-23 k at N = 8000)
+                                //    fewer steps, 9.5-13.4 k against 18-29 k at N = 8000)
   double initial_speed = 0.05;  // random velocity components uniform in ±(this · r_max / t_c)
   double lattice_fraction = 0.1;  // growth: initial ν on the lattice (pressure: box 1/ν^(1/3) larger)
   double pressure = 0;          // pressure protocol target (0: move walls to L(ν))

@@ -44,39 +44,33 @@ std::unique_ptr<ForceFieldGenerator> make_grf(const GeneratorOptions& o) {
   g.fft.spacing = o.get_double("grid-spacing", 0.0);
   if (g.fft.spacing < 0) throw InputError("--grid-spacing: must be > 0");
   g.fft.max_negative_fraction = o.get_double("max-negative-fraction");
-  std::shared_ptr<const IsotropicCovariance> cov;
-  std::string marginal = o.get_string("marginal", std::string());
+  const std::string marginal = o.get_string("marginal", std::string());
   const std::string match = o.get_string("match", std::string());
-  if (!match.empty()) {
-    const WallForceField field = read_field_csv(match);
-    CorrelationOptions c;
-    c.corr_bin = o.get_double("match-bin");
-    c.corr_max = o.get_double("match-max");
-    if (marginal.empty()) g.marginal = std::make_shared<EmpiricalPdf>(field.forces, match);
-    else if (marginal != "empirical") g.marginal = pdf_from(marginal, o);
-    // With a known marginal and pre-warping asked for, fit at the Gaussian level (see grf_match.h)
-    // and generate without pre-warping: the output then has the matched correlation.
-    // (marginal "empirical", the layout's own forces, is unknown until sampling; its map is taken
-    // from the matched field's forces, exact when the layout is that field, as in H3.)
-    std::shared_ptr<const GaussianMarginalMap> map;
-    if (g.prewarp && g.marginal) map = std::make_shared<GaussianMarginalMap>(g.marginal);
-    if (g.prewarp && marginal == "empirical")
-      map = std::make_shared<GaussianMarginalMap>(std::make_shared<EmpiricalPdf>(field.forces, match));
-    cov = matched_covariance(field, c, match, o.get_string("match-model"), nullptr, map.get());
-    if (map) g.prewarp = false;
-  } else {
+  if (match.empty()) {
     CovarianceSpec s;
     s.family = o.get_string("covariance");
     s.length = o.get_double("corr-length");
     s.nu = o.get_double("nu");
     s.wavelength = o.get_double("wavelength");
     s.alpha = o.get_double("alpha");
-    cov = make_covariance(s);
+    // The output's marginal: null means the layout's own forces.
+    if (marginal != "empirical") g.marginal = pdf_from(marginal.empty() ? "qmodel" : marginal, o);
+    return std::make_unique<GrfGenerator>(make_covariance(s), g);
   }
-  if (marginal.empty() && match.empty()) marginal = "qmodel";
-  if (marginal == "empirical") g.marginal = nullptr;  // the layout's own forces
-  else if (!marginal.empty() && match.empty()) g.marginal = pdf_from(marginal, o);
-  return std::make_unique<GrfGenerator>(cov, g);
+  const WallForceField field = read_field_csv(match);
+  const auto matched_pdf = std::make_shared<EmpiricalPdf>(field.forces, match);
+  if (marginal.empty()) g.marginal = matched_pdf;
+  else if (marginal != "empirical") g.marginal = pdf_from(marginal, o);
+  CorrelationOptions c;
+  c.corr_bin = o.get_double("match-bin");
+  c.corr_max = o.get_double("match-max");
+  // With pre-warping asked for, fit at the Gaussian level of the output's marginal (grf_match.h)
+  // and generate without pre-warping. The layout's own forces ("empirical") are unknown until
+  // sampling, so their map is the matched field's: exact when the layout is that field, as in H3.
+  std::shared_ptr<const GaussianMarginalMap> map;
+  if (g.prewarp) map = std::make_shared<GaussianMarginalMap>(g.marginal ? g.marginal : matched_pdf);
+  g.prewarp = false;
+  return std::make_unique<GrfGenerator>(matched_covariance(field, c, match, o.get_string("match-model"), nullptr, map.get()), g);
 }
 
 }  // namespace

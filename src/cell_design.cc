@@ -1,7 +1,5 @@
 #include "src/cell_design.h"
 
-#include "src/power_law.h"
-
 #include <algorithm>
 #include <array>
 #include <tuple>
@@ -40,7 +38,7 @@ int direct_index(const std::vector<RadiusStatistics>& r, double confidence) {
 }
 
 double power_law_n(const std::vector<RadiusStatistics>& r, double tolerance, double* slope) {
-  const PowerLawFit f = fit_power_law(n_delta_points(r, true), n_delta_points(r, false));
+  const PowerLawFit f = n_delta_fit(r);
   if (slope) *slope = f.exponent;
   return f.prefactor * std::pow(tolerance, f.exponent);
 }

@@ -128,30 +128,45 @@ std::vector<RadiusStatistics> radius_statistics(const CellSamples& s, const std:
   return out;
 }
 
-std::vector<double> n_delta_points(const std::vector<RadiusStatistics>& r, bool x) {
-  std::vector<double> v;
+namespace {
+
+// The points of the two power laws: (δ_α/μ_P, <n>) and (R*, σ_P/μ_P), radii without spread left out.
+struct PowerLawPoints {
+  std::vector<double> x, y;
+};
+
+PowerLawPoints n_delta_points(const std::vector<RadiusStatistics>& r) {
+  PowerLawPoints p;
   for (const auto& s : r)
-    if (s.delta_rel > 0 && s.mean_n > 0) v.push_back(x ? s.delta_rel : s.mean_n);
-  return v;
+    if (s.delta_rel > 0 && s.mean_n > 0) {
+      p.x.push_back(s.delta_rel);
+      p.y.push_back(s.mean_n);
+    }
+  return p;
 }
 
-std::vector<double> sigma_r_points(const std::vector<RadiusStatistics>& r, bool x) {
-  std::vector<double> v;
+PowerLawPoints sigma_r_points(const std::vector<RadiusStatistics>& r) {
+  PowerLawPoints p;
   for (const auto& s : r)
-    if (s.sigma_rel > 0) v.push_back(x ? s.r_star : s.sigma_rel);
-  return v;
+    if (s.sigma_rel > 0) {
+      p.x.push_back(s.r_star);
+      p.y.push_back(s.sigma_rel);
+    }
+  return p;
 }
+
+}  // namespace
 
 PowerLawFit n_delta_fit(const std::vector<RadiusStatistics>& r, double confidence) {
-  const auto x = n_delta_points(r, true);
-  if (x.size() < 3) throw NumericalError("n(δ) exponent: fewer than three radii with δ_α > 0");
-  return fit_power_law(x, n_delta_points(r, false), {}, confidence);
+  const PowerLawPoints p = n_delta_points(r);
+  if (p.x.size() < 3) throw NumericalError("n(δ) exponent: fewer than three radii with δ_α > 0");
+  return fit_power_law(p.x, p.y, {}, confidence);
 }
 
 PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double confidence) {
-  const auto x = sigma_r_points(r, true);
-  if (x.size() < 3) throw NumericalError("σ(R) exponent: fewer than three radii with σ_P > 0");
-  return fit_power_law(x, sigma_r_points(r, false), {}, confidence);
+  const PowerLawPoints p = sigma_r_points(r);
+  if (p.x.size() < 3) throw NumericalError("σ(R) exponent: fewer than three radii with σ_P > 0");
+  return fit_power_law(p.x, p.y, {}, confidence);
 }
 
 std::vector<std::vector<RadiusStatistics>> bootstrap_statistics(const CellSamples& s, const Resampling& res,

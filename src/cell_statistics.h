@@ -96,8 +96,5 @@ std::vector<std::vector<RadiusStatistics>> bootstrap_statistics(const CellSample
 // spread are left out. Throws NumericalError with fewer than three usable radii.
 PowerLawFit n_delta_fit(const std::vector<RadiusStatistics>& r, double confidence = 0.95);
 PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double confidence = 0.95);
-// Their points: x (δ_α/μ_P or R*) when `x`, else y (<n> or σ_P/μ_P).
-std::vector<double> n_delta_points(const std::vector<RadiusStatistics>& r, bool x);
-std::vector<double> sigma_r_points(const std::vector<RadiusStatistics>& r, bool x);
 
 }  // namespace granforce

@@ -110,14 +110,7 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.threads = threads;
     const auto main_packing = from.empty() ? studies::study_packing(cache, o) : studies::load_packing_dir(from);
-    if (!from.empty()) {  // N of the given packing, for labels (0 when its summary does not say)
-      std::ifstream js(from + "/summary.json");
-      const Json j = Json::parse(js, nullptr, false);
-      particles = 0;
-      if (!j.is_discarded() && j.contains("particles")) particles = j["particles"].get<long>();
-      else if (!j.is_discarded() && j.contains("results") && j["results"].contains("particles"))
-        particles = j["results"]["particles"].get<long>();
-    }
+    if (!from.empty()) particles = main_packing.particles;  // for labels
     const auto& walls = main_packing.walls;
     const double length = mean_wall_length(walls);
     report.parameters() = {{"seed", seed},           {"threads", threads},   {"particles", particles},

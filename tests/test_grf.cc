@@ -41,6 +41,26 @@ WallForceField random_layout(int n, double l, std::uint64_t seed) {
   return f;
 }
 
+// The field the --match tests match: a Gaussian copula on 3000 random points over 100 x 100 with a
+// q-model (C = 1.8) marginal, fast method at h = 0.25; `prewarp` as in GrfOptions.
+WallForceField copula_field(const CovarianceSpec& spec, bool prewarp, std::uint64_t layout_seed, std::uint64_t seed) {
+  GrfOptions o;
+  o.method = "fast";
+  o.fft.spacing = 0.25;
+  o.prewarp = prewarp;
+  o.marginal = std::make_shared<QModelPdf>(1.8);
+  Rng rng = make_stream(seed, 0);
+  return GrfGenerator(make_covariance(spec), o).sample(random_layout(3000, 100.0, layout_seed), rng);
+}
+
+// C(r) bins of the --match tests: width 0.5, up to 15.
+CorrelationOptions match_bins() {
+  CorrelationOptions c;
+  c.corr_bin = 0.5;
+  c.corr_max = 15;
+  return c;
+}
+
 // Pairs (i, j) whose distance is closest to each lag (lag 0: the pair (0, 0)).
 std::vector<std::pair<int, int>> pairs_at(const Eigen::Matrix2Xd& p, const std::vector<double>& lags) {
   std::vector<std::pair<int, int>> out;
@@ -354,18 +374,11 @@ TEST_CASE("GRF with --match: C(r) of a field with known correlation is recovered
   // method at h = ℓ/12) on 3000 points over 100 x 100. One field holds ≈ A/(2πℓ²) = 180 independent patches,
   // so a binned correlation estimate at r ≈ ℓ has standard error ≈ 1/√180 ≈ 0.075 (measured spread
   // of such estimates); the 0.25 band is > 3σ, false-failure rate < 3e-3 per lag, 2 lags checked.
-  const auto layout = random_layout(3000, 100.0, 61);
   CovarianceSpec s;
   s.length = 3.0;
-  GrfOptions o;
-  o.method = "fast";
-  o.fft.spacing = 0.25;
-  o.marginal = std::make_shared<QModelPdf>(1.8);
-  Rng rng = make_stream(62, 0);
-  const WallForceField field = GrfGenerator(make_covariance(s), o).sample(layout, rng);
-  CorrelationOptions c;
-  c.corr_bin = 0.5;
-  c.corr_max = 15;
+  const WallForceField field = copula_field(s, true, 61, 62);
+  Rng rng = make_stream(63, 0);
+  const CorrelationOptions c = match_bins();
   const auto tab = matched_covariance(field, c, "field", "tabulated");
   CHECK((*tab)(0.0) == 1.0);
   CHECK((*tab)(15.0) == 0.0);
@@ -397,24 +410,15 @@ TEST_CASE("GRF with --match: an anti-correlated field is matched by a family wit
   // fast method at h = 0.25, 3000 points over 100 x 100 (seed 81). As above, a bin's ρ̂ has a
   // standard error ≈ 0.075, and the fit pools ~20 bins, so 0.2 at the three lags is > 2.7σ of a
   // single bin (false-failure rate < 1e-2 for the three together, less since the fit averages).
-  const auto layout = random_layout(3000, 100.0, 81);
   CovarianceSpec s;
   s.family = "oscillation";
   s.length = 3.0;
   s.wavelength = 4.0;
   const auto gauss = make_covariance(s);
-  GrfOptions o;
-  o.method = "fast";
-  o.fft.spacing = 0.25;
-  o.prewarp = false;
-  o.marginal = std::make_shared<QModelPdf>(1.8);
-  const GaussianMarginalMap map(o.marginal);
+  const GaussianMarginalMap map(std::make_shared<QModelPdf>(1.8));
   auto truth = [&](double r) { return map.output_correlation((*gauss)(r)); };
-  Rng rng = make_stream(82, 0);
-  const WallForceField field = GrfGenerator(make_covariance(s), o).sample(layout, rng);
-  CorrelationOptions c;
-  c.corr_bin = 0.5;
-  c.corr_max = 15;
+  const WallForceField field = copula_field(s, false, 81, 82);
+  const CorrelationOptions c = match_bins();
   MatchedFit fit;
   const auto matched = matched_covariance(field, c, "field", "auto", &fit);
   INFO("chosen " << fit.family << " a = " << fit.amplitude << " l = " << fit.length << " lambda = " << fit.wavelength

@@ -34,6 +34,7 @@ struct StudyPacking {
   Eigen::VectorXd contact_forces;
   Eigen::Vector3d box_lo = Eigen::Vector3d::Zero(), box_hi = Eigen::Vector3d::Zero();
   double volume_fraction = 0;
+  long particles = 0;  // from summary.json (0 when it does not say)
   Json dem_summary;  // the DEM's statistics (stats_to_json)
 };
 
@@ -110,6 +111,7 @@ inline StudyPacking load_packing_dir(const std::string& dir) {
   const Json j = Json::parse(js, nullptr, false);
   if (j.is_discarded()) throw InputError(dir + "/summary.json: not JSON");
   if (j.contains("volume_fraction")) p.volume_fraction = j["volume_fraction"].get<double>();
+  if (j.contains("particles")) p.particles = j["particles"].get<long>();
   if (j.contains("dem")) p.dem_summary = j["dem"];
   if (j.contains("box")) {
     for (int a = 0; a < 3; ++a) {
@@ -161,6 +163,7 @@ inline StudyPacking study_packing(const std::string& parent, dem::DemOptions o) 
   Json j = summary_head("study-packing");
   j["study_inputs"] = key;
   j["volume_fraction"] = res.stats.volume_fraction;
+  j["particles"] = res.stats.particles;
   j["box"] = {{"lo", {res.packing.box.lo.x(), res.packing.box.lo.y(), res.packing.box.lo.z()}},
               {"hi", {res.packing.box.hi.x(), res.packing.box.hi.y(), res.packing.box.hi.z()}}};
   j["dem"] = dem::stats_to_json(res.stats);
