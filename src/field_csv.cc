@@ -115,6 +115,13 @@ WallForceField parse_field_csv(std::istream& in, const std::string& name) {
   meta.erase("lx");
   meta.erase("ly");
   meta.erase("r_max");
+  if (meta.count("periodic")) {
+    const std::string v = meta["periodic"];
+    if (v != "true" && v != "false")
+      throw InputError(name + ": metadata periodic = '" + v + "' (expected true or false)");
+    f.wall.periodic = v == "true";
+    meta.erase("periodic");
+  }
   if (meta.count("source")) {
     f.provenance.source = meta["source"];
     meta.erase("source");
@@ -160,6 +167,7 @@ void format_field_csv(std::ostream& out, const WallForceField& f) {
   out << "# lx = " << fmt(f.wall.lx) << "\n";
   out << "# ly = " << fmt(f.wall.ly) << "\n";
   out << "# r_max = " << fmt(f.wall.r_max) << "\n";
+  if (f.wall.periodic) out << "# periodic = true\n";  // absent means false: old files keep their bytes
   out << "# source = " << f.provenance.source << "\n";
   out << "# seed = " << f.provenance.seed << "\n";
   out << "# granforce_version = " << GRANFORCE_VERSION << "\n";

@@ -16,6 +16,9 @@ struct WallGeometry {
   double lx = 0;     // wall extent along its first axis
   double ly = 0;     // wall extent along its second axis
   double r_max = 0;  // largest particle radius: the unit of R* = R / r_max
+  // Periodic in both in-plane directions with periods lx, ly (a slab's wall, which has no edges):
+  // distances are minimum-image, every contact may be a cell centre, R_max <= min(lx, ly) / 2.
+  bool periodic = false;
 };
 
 // Where a field came from; written into every output's metadata.

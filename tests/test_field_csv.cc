@@ -92,3 +92,19 @@ TEST_CASE("write_field_csv is atomic: a rejected field leaves no file", "[unit][
     CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
   CHECK_THROWS_AS(write_field_csv((dir / "no" / "such" / "dir.csv").string(), small_field()), InputError);
 }
+
+TEST_CASE("field CSV: a periodic wall round-trips its flag, a plain wall writes none", "[unit][io]") {
+  auto f = small_field();
+  std::ostringstream plain;
+  format_field_csv(plain, f);
+  CHECK(plain.str().find("periodic") == std::string::npos);
+  f.wall.periodic = true;
+  std::ostringstream out;
+  format_field_csv(out, f);
+  std::istringstream in(out.str());
+  const auto g = parse_field_csv(in, "periodic.csv");
+  CHECK(g.wall.periodic);
+  CHECK(g.provenance.parameters.count("periodic") == 0);
+  CHECK(message_for("# lx = 1\n# ly = 1\n# r_max = 1\n# periodic = yes\nx,y,radius,force\n0.5,0.5,1,1\n")
+            .find("periodic") != std::string::npos);
+}
