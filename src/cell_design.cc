@@ -1,9 +1,8 @@
 #include "src/cell_design.h"
 
 #include <algorithm>
-#include <array>
-#include <tuple>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "src/errors.h"
@@ -14,10 +13,13 @@ namespace granforce {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::uint64_t kDesignStreams = 0x64736e67ULL << 32;  // "dsng"
 
 // Radius holding n contacts on average: log-log interpolation of <n>(R*), area scaling outside.
 double radius_for(double n, const std::vector<RadiusStatistics>& r) {
   if (!(n > 0)) return 0;
+  if (!std::isfinite(n)) return kInf;
   if (n <= r.front().mean_n) return r.front().r_star * std::sqrt(n / r.front().mean_n);
   if (n >= r.back().mean_n) return r.back().r_star * std::sqrt(n / r.back().mean_n);
   for (size_t k = 1; k < r.size(); ++k)
@@ -37,15 +39,68 @@ int direct_index(const std::vector<RadiusStatistics>& r, double confidence) {
   return k == static_cast<int>(r.size()) ? -1 : k;
 }
 
-double power_law_n(const std::vector<RadiusStatistics>& r, double tolerance, double* slope) {
-  const PowerLawFit f = n_delta_fit(r);
-  if (slope) *slope = f.exponent;
-  return f.prefactor * std::pow(tolerance, f.exponent);
+// The three answers' numbers from one set of per-radius statistics.
+struct Numbers {
+  double direct_n = kInf, direct_r = kInf, power_n = kNoValue, power_r = kNoValue, exponent = kNoValue;
+  double clt_n = kNoValue, clt_r = kNoValue;
+};
+
+Numbers numbers(const std::vector<RadiusStatistics>& r, const DesignOptions& opt, double force_cv) {
+  Numbers x;
+  const int k = direct_index(r, opt.confidence);
+  if (k >= 0) {
+    x.direct_r = r[static_cast<size_t>(k)].r_star;
+    x.direct_n = r[static_cast<size_t>(k)].mean_n;
+  }
+  try {
+    const PowerLawFit f = n_delta_fit(r, opt.n_min);
+    x.exponent = f.exponent;
+    x.power_n = f.prefactor * std::pow(opt.tolerance, f.exponent);
+    x.power_r = radius_for(x.power_n, r);
+  } catch (const NumericalError&) {
+  }
+  const double z = normal_quantile(1 - (1 - opt.confidence) / 2);
+  x.clt_n = std::pow(z * force_cv / opt.tolerance, 2);
+  x.clt_r = radius_for(x.clt_n, r);
+  return x;
 }
 
-std::pair<double, double> interval(std::vector<double> v) {
-  if (v.empty()) return {std::nan(""), std::nan("")};
-  return {quantile_inplace(v, 0.025), quantile_inplace(v, 0.975)};
+double force_cv_of(const std::vector<Eigen::VectorXd>& forces) {
+  double n = 0, s1 = 0, s2 = 0;
+  for (const auto& f : forces) {
+    n += static_cast<double>(f.size());
+    s1 += f.sum();
+    s2 += f.squaredNorm();
+  }
+  const double m = s1 / n;
+  return std::sqrt(std::max(0.0, s2 / n - m * m)) / m;
+}
+
+// The pivot interval in log space of a positive answer v from its realisations (NaN ignored,
+// +inf kept: a realisation that never reaches the confidence).
+std::pair<double, double> pivot(double v, std::vector<double> real) {
+  real.erase(std::remove_if(real.begin(), real.end(), [](double x) { return std::isnan(x) || !(x > 0); }),
+             real.end());
+  if (real.size() < 20 || !(v > 0) || !std::isfinite(v)) return {kNoValue, kNoValue};
+  std::vector<double> l;
+  for (double x : real) l.push_back(std::log(x));
+  std::sort(l.begin(), l.end());
+  auto q = [&](double p) {
+    const double pos = p * static_cast<double>(l.size() - 1);
+    const auto i = static_cast<size_t>(pos);
+    if (i + 1 >= l.size()) return l.back();
+    if (!std::isfinite(l[i]) || !std::isfinite(l[i + 1])) return l[i + 1] > 0 ? kInf : l[i];
+    return l[i] + (pos - static_cast<double>(i)) * (l[i + 1] - l[i]);
+  };
+  const double lo = q(0.025), med = q(0.5), hi = q(0.975), lv = std::log(v);
+  if (!std::isfinite(med)) return {0, kInf};
+  return {std::isfinite(hi) ? std::exp(lv - (hi - med)) : 0, std::exp(lv + (med - lo))};
+}
+
+std::string percent(double f) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0f %%", 100 * f);
+  return b;
 }
 
 }  // namespace
@@ -53,6 +108,9 @@ std::pair<double, double> interval(std::vector<double> v) {
 CellDesign design_cell(const std::vector<WallForceField>& walls, const DesignOptions& opt) {
   if (!(opt.tolerance > 0 && opt.tolerance < 1)) throw InputError("--tolerance must be in (0, 1)");
   if (!(opt.confidence > 0 && opt.confidence < 1)) throw InputError("--confidence must be in (0, 1)");
+  if (opt.bootstrap != 0 && opt.bootstrap < kMinIntervalRealisations)
+    throw InputError("--bootstrap " + std::to_string(opt.bootstrap) + ": an interval needs at least " +
+                     std::to_string(kMinIntervalRealisations) + " realisations (0: no interval)");
   const double alpha = 1 - opt.confidence;
   CellDesign d;
   double mean = 0, sigma = 0;
@@ -62,104 +120,87 @@ CellDesign design_cell(const std::vector<WallForceField>& walls, const DesignOpt
 
   CellOptions copt = opt.cells;
   copt.seed = opt.seed;
-  const CellSamples s = sample_pressure_cells(walls, copt);
-  d.radii = radius_statistics(s, s.used, alpha, mean, sigma, true, opt.tolerance);
-  const Resampling res = resampling_units(s, walls, copt.r_max);
-  d.resampling = res.kind;
-  d.units = res.units;
-  const auto boot = res.units >= 2 ? bootstrap_statistics(s, res, alpha, opt.tolerance, opt.bootstrap, opt.seed)
-                                   : std::vector<std::vector<RadiusStatistics>>{};
-  d.resamples = static_cast<int>(boot.size());
+  const CellLayout layout = make_cell_layout(walls, copt);
+  d.cells_used = static_cast<long>(layout.used.size());
+  d.radii = radius_statistics(layout, layout.pressures(walls), alpha, mean, sigma, true, opt.tolerance);
+  const Numbers x = numbers(d.radii, opt, d.force_cv);
 
-  // Direct.
   d.direct.method = "direct: measured coverage of +-tolerance";
-  const int k = direct_index(d.radii, opt.confidence);
-  d.direct.found = k >= 0;
-  if (d.direct.found) {
-    d.direct.r_star = d.radii[static_cast<size_t>(k)].r_star;
-    d.direct.n = d.radii[static_cast<size_t>(k)].mean_n;
-  } else {
-    d.direct.r_star = d.direct.n = kInf;
-    d.direct.note = "no grid radius reaches the confidence: the cell must be larger than R*_max";
-  }
-  // Power law and CLT.
+  d.direct.found = std::isfinite(x.direct_r);
+  d.direct.r_star = x.direct_r;
+  d.direct.n = x.direct_n;
+  if (!d.direct.found) d.direct.note = "no grid radius reaches the confidence: the cell must be larger than R*_max";
   d.power_law.method = "power law <n> = A (delta_alpha/mu_P)^s";
-  d.power_law.n = power_law_n(d.radii, opt.tolerance, &d.exponent);
-  d.power_law.r_star = radius_for(d.power_law.n, d.radii);
-  const double z = normal_quantile(1 - alpha / 2);
+  d.power_law.n = x.power_n;
+  d.power_law.r_star = x.power_r;
+  d.exponent = x.exponent;
   d.clt.method = "CLT, eq. (9)";
-  d.clt.n = std::pow(z * d.force_cv / opt.tolerance, 2);
-  d.clt.r_star = radius_for(d.clt.n, d.radii);
-  if (d.power_law.r_star > d.radii.back().r_star)
-    d.power_law.note = "extrapolated beyond R*_max by area scaling";
+  d.clt.n = x.clt_n;
+  d.clt.r_star = x.clt_r;
+  if (d.power_law.r_star > d.radii.back().r_star) d.power_law.note = "extrapolated beyond R*_max by area scaling";
   if (d.clt.r_star > d.radii.back().r_star) d.clt.note = "extrapolated beyond R*_max by area scaling";
+  d.answer = d.direct.found ? "direct" : "power_law";
 
-  // Intervals. The CLT's uncertainty is that of σ_w/<f> and of the n(R) map over the same units.
-  std::vector<double> dr, dn, pn, pr, ps, cn, cr;
-  for (size_t b = 0; b < boot.size(); ++b) {
-    const auto& st = boot[b];
-    const int kb = direct_index(st, opt.confidence);
-    dr.push_back(kb >= 0 ? st[static_cast<size_t>(kb)].r_star : kInf);
-    dn.push_back(kb >= 0 ? st[static_cast<size_t>(kb)].mean_n : kInf);
-    try {
-      double slope = 0;
-      const double n = power_law_n(st, opt.tolerance, &slope);
-      pn.push_back(n);
-      pr.push_back(radius_for(n, st));
-      ps.push_back(slope);
-    } catch (const NumericalError&) {
+  double area = 0;
+  for (const auto& w : walls) area += w.wall.lx * w.wall.ly;
+  area /= static_cast<double>(walls.size());
+  for (DesignAnswer* a : {&d.direct, &d.power_law, &d.clt}) {
+    a->wall_fraction = std::isfinite(a->r_star) ? kPi * std::pow(a->r_star * layout.r_unit, 2) / area : kInf;
+    if (a->wall_fraction > opt.max_wall_fraction && std::isfinite(a->wall_fraction)) {
+      const std::string flag = "the cell covers " + percent(a->wall_fraction) + " of a wall (more than " +
+                               percent(opt.max_wall_fraction) + ")";
+      a->note = a->note.empty() ? flag : a->note + "; " + flag;
     }
-    cr.push_back(radius_for(d.clt.n, st));
   }
-  auto set = [](DesignAnswer& a, std::vector<double> n, std::vector<double> r) {
-    std::tie(a.n_low, a.n_high) = interval(std::move(n));
-    std::tie(a.r_star_low, a.r_star_high) = interval(std::move(r));
+  const DesignAnswer& chosen = d.direct.found ? d.direct : d.power_law;
+  if (chosen.wall_fraction > opt.max_wall_fraction)
+    d.warnings.push_back("the " + d.answer + " answer's cell covers " + percent(chosen.wall_fraction) +
+                         " of a wall: measure on larger walls (a periodic slab) before trusting it");
+
+  if (opt.bootstrap == 0 || !opt.interval_model) return d;
+  const auto model = opt.interval_model(walls);
+  d.interval_method = "parametric bootstrap on the input's positions: " + model->description() +
+                      "; pivot in log space";
+  std::vector<Numbers> real(static_cast<size_t>(opt.bootstrap));
+#pragma omp parallel for schedule(dynamic)
+  for (int k = 0; k < opt.bootstrap; ++k) {
+    Rng rng = make_stream(opt.seed, kDesignStreams + static_cast<std::uint64_t>(k));
+    const auto forces = model->draw(rng);
+    std::vector<const Eigen::VectorXd*> f;
+    for (const auto& v : forces) f.push_back(&v);
+    const double cv = force_cv_of(forces);
+    double m = 0;
+    for (const auto& v : forces) m += v.sum();
+    m /= static_cast<double>(contacts);
+    const auto st = radius_statistics(layout, layout.pressures(f), alpha, m, cv * m, true, opt.tolerance);
+    real[static_cast<size_t>(k)] = numbers(st, opt, cv);
+  }
+  d.realisations = opt.bootstrap;
+  auto column = [&](double Numbers::*field) {
+    std::vector<double> v;
+    for (const auto& r : real) v.push_back(r.*field);
+    return v;
   };
-  set(d.direct, dn, dr);
-  set(d.power_law, pn, pr);
-  std::tie(d.exponent_low, d.exponent_high) = interval(ps);
-  // CLT n: bootstrap of the force c.v. over the same units (walls, or blocks of contacts).
+  std::tie(d.direct.n_low, d.direct.n_high) = pivot(d.direct.n, column(&Numbers::direct_n));
+  std::tie(d.direct.r_star_low, d.direct.r_star_high) = pivot(d.direct.r_star, column(&Numbers::direct_r));
+  std::tie(d.power_law.n_low, d.power_law.n_high) = pivot(d.power_law.n, column(&Numbers::power_n));
+  std::tie(d.power_law.r_star_low, d.power_law.r_star_high) = pivot(d.power_law.r_star, column(&Numbers::power_r));
+  std::tie(d.clt.n_low, d.clt.n_high) = pivot(d.clt.n, column(&Numbers::clt_n));
+  std::tie(d.clt.r_star_low, d.clt.r_star_high) = pivot(d.clt.r_star, column(&Numbers::clt_r));
   {
-    const double side = 2.0 * copt.r_max * walls[0].wall.r_max;
-    std::vector<std::array<double, 3>> unit;  // n, Σf, Σf²
-    if (walls.size() >= 2) {
-      for (const auto& w : walls) unit.push_back({static_cast<double>(w.size()), w.forces.sum(), w.forces.squaredNorm()});
-    } else {
-      const auto& w = walls[0];
-      const int nx = std::max(1, static_cast<int>(std::ceil(w.wall.lx / side)));
-      const int ny = std::max(1, static_cast<int>(std::ceil(w.wall.ly / side)));
-      unit.assign(static_cast<size_t>(nx * ny), {0, 0, 0});
-      for (Eigen::Index i = 0; i < w.size(); ++i) {
-        const int bx = std::min(nx - 1, static_cast<int>(w.positions(0, i) / side));
-        const int by = std::min(ny - 1, static_cast<int>(w.positions(1, i) / side));
-        auto& u = unit[static_cast<size_t>(by * nx + bx)];
-        u[0] += 1;
-        u[1] += w.forces[i];
-        u[2] += w.forces[i] * w.forces[i];
-      }
+    std::vector<double> s;
+    for (const auto& r : real)
+      if (std::isfinite(r.exponent)) s.push_back(r.exponent);
+    if (s.size() >= real.size() * 9 / 10 && s.size() > 1 && std::isfinite(d.exponent)) {
+      double m = 0, m2 = 0;
+      for (double v : s) m += v;
+      m /= static_cast<double>(s.size());
+      for (double v : s) m2 += (v - m) * (v - m);
+      const double sd = std::sqrt(m2 / static_cast<double>(s.size() - 1));
+      const double z = normal_quantile(0.975);
+      d.exponent_low = d.exponent - z * sd;
+      d.exponent_high = d.exponent + z * sd;
     }
-    if (unit.size() >= 2) {
-      for (int b = 0; b < opt.bootstrap; ++b) {
-        Rng rng = make_stream(opt.seed, 0x636c74ULL + static_cast<std::uint64_t>(b));
-        double n = 0, s1 = 0, s2 = 0;
-        for (size_t i = 0; i < unit.size(); ++i) {
-          const auto& u = unit[std::min(unit.size() - 1, static_cast<size_t>(uniform01(rng) * static_cast<double>(unit.size())))];
-          n += u[0];
-          s1 += u[1];
-          s2 += u[2];
-        }
-        if (n < 2) continue;
-        const double m = s1 / n, v = std::max(0.0, s2 / n - m * m);
-        cn.push_back(std::pow(z * std::sqrt(v) / m / opt.tolerance, 2));
-      }
-    }
-  }
-  std::tie(d.clt.n_low, d.clt.n_high) = interval(cn);
-  std::tie(d.clt.r_star_low, d.clt.r_star_high) = interval(cr);
-  if (!cn.empty()) {
-    // The radius interval combines the spread of n with that of the n(R) map.
-    d.clt.r_star_low = std::min(d.clt.r_star_low, radius_for(d.clt.n_low, d.radii));
-    d.clt.r_star_high = std::max(d.clt.r_star_high, radius_for(d.clt.n_high, d.radii));
   }
   return d;
 }

@@ -1,6 +1,9 @@
 // Uniform 2D bucket grid over a wall: all contacts within distance R of a point in O(local) time.
 // Why: the analyser visits every centre's neighbourhood once (all radii from one pass), and a scan
 // of every contact per centre would be O(n²).
+// A periodic wall (WallGeometry::periodic) wraps the buckets and measures minimum-image distances,
+// so a disk near one edge continues across it; the radius must then stay <= min(lx, ly) / 2, or a
+// point would be counted once per image (the callers check that bound).
 #pragma once
 
 #include <Eigen/Core>
@@ -12,10 +15,17 @@ namespace granforce {
 
 class CellGrid {
  public:
-  CellGrid(const Eigen::Matrix2Xd& points, double lx, double ly, double cell) : pts_(&points) {
+  CellGrid(const Eigen::Matrix2Xd& points, double lx, double ly, double cell, bool periodic = false)
+      : pts_(&points), lx_(lx), ly_(ly), periodic_(periodic) {
     cell_ = std::max(cell, 1e-12);
     nx_ = std::max(1, static_cast<int>(std::ceil(lx / cell_)));
     ny_ = std::max(1, static_cast<int>(std::ceil(ly / cell_)));
+    if (periodic_) {  // buckets must tile the period exactly for the wrap-around
+      cell_x_ = lx / nx_;
+      cell_y_ = ly / ny_;
+    } else {
+      cell_x_ = cell_y_ = cell_;
+    }
     start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
     const auto n = points.cols();
     std::vector<int> bin(static_cast<size_t>(n));
@@ -29,30 +39,50 @@ class CellGrid {
     for (Eigen::Index i = 0; i < n; ++i) items_[fill[bin[i]]++] = static_cast<int>(i);
   }
 
-  // Calls visit(j, distance) for every point j with |p_j - c| <= radius (in index order per bucket).
+  // Calls visit(j, distance) for every point j with |p_j - c| <= radius (in index order per bucket;
+  // minimum-image distance on a periodic wall).
   template <class Visit>
   void for_each_within(double cx, double cy, double radius, Visit&& visit) const {
-    const int x0 = ix(cx - radius), x1 = ix(cx + radius), y0 = iy(cy - radius), y1 = iy(cy + radius);
     const double r2 = radius * radius;
-    for (int by = y0; by <= y1; ++by)
-      for (int bx = x0; bx <= x1; ++bx) {
-        const int b = index(bx, by);
-        for (int k = start_[b]; k < start_[b + 1]; ++k) {
-          const int j = items_[k];
-          const double dx = (*pts_)(0, j) - cx, dy = (*pts_)(1, j) - cy;
-          const double d2 = dx * dx + dy * dy;
-          if (d2 <= r2) visit(j, std::sqrt(d2));
-        }
-      }
+    if (!periodic_) {
+      const int x0 = ix(cx - radius), x1 = ix(cx + radius), y0 = iy(cy - radius), y1 = iy(cy + radius);
+      for (int by = y0; by <= y1; ++by)
+        for (int bx = x0; bx <= x1; ++bx) visit_bucket(index(bx, by), cx, cy, r2, visit);
+      return;
+    }
+    // Bucket offsets around the centre's bucket, each wrapped once (at most nx_ × ny_ buckets).
+    const int cxb = ix(cx), cyb = iy(cy);
+    const int rx = std::min(nx_ / 2, static_cast<int>(std::ceil(radius / cell_x_))),
+              ry = std::min(ny_ / 2, static_cast<int>(std::ceil(radius / cell_y_)));
+    const int x_hi = (2 * rx + 1 > nx_) ? rx - 1 : rx, y_hi = (2 * ry + 1 > ny_) ? ry - 1 : ry;
+    for (int oy = -ry; oy <= y_hi; ++oy)
+      for (int ox = -rx; ox <= x_hi; ++ox)
+        visit_bucket(index(wrap(cxb + ox, nx_), wrap(cyb + oy, ny_)), cx, cy, r2, visit);
   }
 
  private:
-  int ix(double x) const { return std::clamp(static_cast<int>(std::floor(x / cell_)), 0, nx_ - 1); }
-  int iy(double y) const { return std::clamp(static_cast<int>(std::floor(y / cell_)), 0, ny_ - 1); }
+  template <class Visit>
+  void visit_bucket(int b, double cx, double cy, double r2, Visit& visit) const {
+    for (int k = start_[b]; k < start_[b + 1]; ++k) {
+      const int j = items_[k];
+      double dx = (*pts_)(0, j) - cx, dy = (*pts_)(1, j) - cy;
+      if (periodic_) {
+        dx -= lx_ * std::round(dx / lx_);
+        dy -= ly_ * std::round(dy / ly_);
+      }
+      const double d2 = dx * dx + dy * dy;
+      if (d2 <= r2) visit(j, std::sqrt(d2));
+    }
+  }
+  static int wrap(int b, int n) { return ((b % n) + n) % n; }
+  int ix(double x) const { return std::clamp(static_cast<int>(std::floor(x / cell_x_)), 0, nx_ - 1); }
+  int iy(double y) const { return std::clamp(static_cast<int>(std::floor(y / cell_y_)), 0, ny_ - 1); }
   int index(int bx, int by) const { return by * nx_ + bx; }
 
   const Eigen::Matrix2Xd* pts_;
-  double cell_ = 1;
+  double lx_ = 0, ly_ = 0;
+  bool periodic_ = false;
+  double cell_ = 1, cell_x_ = 1, cell_y_ = 1;
   int nx_ = 1, ny_ = 1;
   std::vector<int> start_, items_;
 };

@@ -1,11 +1,10 @@
 #include "src/cell_statistics.h"
 
-#include "src/power_law.h"
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
-#include <map>
+#include <sstream>
 
 #include "src/errors.h"
 #include "src/rng.h"
@@ -15,33 +14,141 @@ namespace granforce {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr std::uint64_t kIntervalStreams = 0x696e7476ULL << 32;  // "intv"
+constexpr std::uint64_t kNullStreams = 0x6e756c6cULL << 32;      // "null"; null i adds i << 24
 
-// Sums, min and max of one unit's cells at one radius: for alpha = 0 and no tolerance every
-// statistic is one of these, so a resample combines summaries in O(units) per radius.
-struct Summary {
-  double cells = 0, sn = 0, sp = 0, sp2 = 0;
-  double pmin = std::numeric_limits<double>::infinity(), pmax = -std::numeric_limits<double>::infinity();
-  void add(const Summary& m) {
-    cells += m.cells;
-    sn += m.sn;
-    sp += m.sp;
-    sp2 += m.sp2;
-    pmin = std::min(pmin, m.pmin);
-    pmax = std::max(pmax, m.pmax);
+// One radius from the values of its cells.
+void fill_radius(RadiusStatistics& r, const std::vector<double>& n_of, std::vector<double>& values, double alpha,
+                 double tolerance) {
+  const double m = static_cast<double>(values.size());
+  double sn = 0, sn2 = 0, sp = 0, sp2 = 0;
+  for (size_t i = 0; i < values.size(); ++i) {
+    sn += n_of[i];
+    sn2 += n_of[i] * n_of[i];
+    sp += values[i];
+    sp2 += values[i] * values[i];
   }
+  r.cells = static_cast<long>(values.size());
+  r.mean_n = sn / m;
+  r.var_n = std::max(0.0, sn2 / m - r.mean_n * r.mean_n);
+  r.mu_p = sp / m;
+  r.sigma_p = std::sqrt(std::max(0.0, sp2 / m - r.mu_p * r.mu_p));  // population σ, as the paper
+  if (tolerance > 0) {
+    long inside = 0;
+    for (double p : values) inside += std::abs(p - r.mu_p) <= tolerance * r.mu_p;
+    r.coverage = static_cast<double>(inside) / m;
+  }
+  r.delta_alpha = central_half_width(values, alpha);
+  r.delta_rel = r.mu_p > 0 ? r.delta_alpha / r.mu_p : 0;
+  r.sigma_rel = r.mu_p > 0 ? r.sigma_p / r.mu_p : 0;
+}
+
+void fill_references(RadiusStatistics& r, double alpha, double force_mean, double force_sigma, double r_unit,
+                     double wall_contacts) {
+  const double cv = force_mean > 0 ? force_sigma / force_mean : 0;
+  r.clt_sigma_rel = r.mean_n > 0 ? cv / std::sqrt(r.mean_n) : 0;
+  const double z = alpha > 0 ? normal_quantile(1.0 - alpha / 2) : expected_normal_maximum(r.cells);
+  r.clt_delta_rel = z * r.clt_sigma_rel;
+  if (wall_contacts > 1) {
+    r.covered_fraction = r.mean_n / wall_contacts;
+    r.fpc_sigma_rel = r.clt_sigma_rel * std::sqrt(std::max(0.0, (wall_contacts - r.mean_n) / (wall_contacts - 1)));
+  }
+  const double radius = r.r_star * r_unit;
+  r.compound_sigma_p =
+      std::sqrt(r.mean_n * force_sigma * force_sigma + r.var_n * force_mean * force_mean) / (kPi * radius * radius);
+}
+
+// The points of the two power laws over the fit range.
+struct PowerLawPoints {
+  std::vector<double> n, delta, r, sigma;
 };
 
-void fill_interval(ExponentEstimate& e, std::vector<double> v, double level) {
-  double m = 0, m2 = 0;
-  for (double x : v) {
-    m += x;
-    m2 += x * x;
+PowerLawPoints fit_points(const std::vector<RadiusStatistics>& radii, double n_min) {
+  PowerLawPoints p;
+  for (const auto& s : radii)
+    if (s.mean_n >= n_min && s.delta_rel > 0 && s.sigma_rel > 0) {
+      p.n.push_back(s.mean_n);
+      p.delta.push_back(s.delta_rel);
+      p.r.push_back(s.r_star);
+      p.sigma.push_back(s.sigma_rel);
+    }
+  return p;
+}
+
+void require_points(const PowerLawPoints& p, double n_min, const char* what) {
+  if (p.n.size() < 3) {
+    std::ostringstream m;
+    m << what << " exponent: fewer than three radii with <n> >= " << n_min
+      << " and a positive spread (raise --r-max or lower --n-min)";
+    throw NumericalError(m.str());
   }
-  m /= static_cast<double>(v.size());
-  e.boot_stderr = std::sqrt(std::max(0.0, m2 / static_cast<double>(v.size()) - m * m));
-  const double tail = (1.0 - level) / 2;
-  e.ci_low = quantile_inplace(v, tail);
-  e.ci_high = quantile_inplace(v, 1.0 - tail);
+}
+
+// Exponents of one set of per-radius statistics; NaN when there are too few usable radii.
+std::pair<double, double> exponents_or_nan(const std::vector<RadiusStatistics>& r, double n_min) {
+  const PowerLawPoints p = fit_points(r, n_min);
+  if (p.n.size() < 3) return {kNoValue, kNoValue};
+  try {
+    const double b = fit_power_law(p.n, p.delta).exponent;
+    return {1.0 / b, fit_power_law(p.r, p.sigma).exponent};
+  } catch (const std::exception&) {
+    return {kNoValue, kNoValue};
+  }
+}
+
+void set_least_squares(ExponentEstimate& e, const PowerLawFit& f) {
+  e.value = f.exponent;
+  e.lsq_stderr = f.exponent_stderr;
+  e.lsq_ci_low = f.ci_low;
+  e.lsq_ci_high = f.ci_high;
+}
+
+// The pivot interval: the model's realisations estimate the law of θ̂ - E[θ̂], so
+//   [θ̂ - (q_{1-a/2} - m*), θ̂ - (q_{a/2} - m*)],  m* the realisations' mean, q their quantiles.
+// Quantiles rather than ± z·sd: the exponents of range statistics have heavy tails, which inflate
+// the sd (a normal interval over-covered, 98-100 %) while the quantiles follow the shape.
+// With `reciprocal` (s = 1/b), the pivot is taken on the slope b, which is well behaved, and
+// mapped back: s ∈ [1/b_high, 1/b_low] while b's interval stays below 0; when it reaches 0, s is
+// unbounded and the interval is the whole line (±inf). The target is then s* = 1/E[b̂].
+void set_interval(ExponentEstimate& e, const std::vector<double>& v, double level, int needed, bool reciprocal) {
+  std::vector<double> ok;
+  for (double x : v)
+    if (std::isfinite(x) && x != 0) ok.push_back(reciprocal ? 1.0 / x : x);
+  if (static_cast<int>(ok.size()) < needed) {
+    e.no_interval = "only " + std::to_string(ok.size()) + " of " + std::to_string(v.size()) +
+                    " interval realisations gave an exponent (need " + std::to_string(needed) + ")";
+    return;
+  }
+  const double value = reciprocal ? 1.0 / e.value : e.value;
+  double m = 0, m2 = 0;
+  for (double x : ok) m += x;
+  m /= static_cast<double>(ok.size());
+  for (double x : ok) m2 += (x - m) * (x - m);
+  const double sd = std::sqrt(m2 / static_cast<double>(ok.size() - 1));
+  const double tail = (1 - level) / 2;
+  const double q_low = quantile_inplace(ok, tail), q_high = quantile_inplace(ok, 1 - tail);
+  const double lo = value - (q_high - m), hi = value - (q_low - m);
+  e.has_interval = true;
+  if (!reciprocal) {
+    e.model_stderr = sd;
+    e.ci_low = lo;
+    e.ci_high = hi;
+    return;
+  }
+  e.model_stderr = sd / (value * value);  // delta method, for reports
+  if (lo * hi > 0) {
+    e.ci_low = 1.0 / hi;
+    e.ci_high = 1.0 / lo;
+  } else {
+    e.ci_low = -std::numeric_limits<double>::infinity();
+    e.ci_high = std::numeric_limits<double>::infinity();
+  }
+}
+
+std::string percent(double f) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f %%", 100 * f);
+  return b;
 }
 
 }  // namespace
@@ -59,223 +166,197 @@ void pooled_force_moments(const std::vector<WallForceField>& walls, double& mean
   sigma = std::sqrt(std::max(0.0, sf2 / n - mean * mean));
 }
 
-Resampling resampling_units(const CellSamples& s, const std::vector<WallForceField>& walls, double r_max_star) {
-  Resampling r;
-  r.unit.resize(s.wall.size());
-  if (walls.size() >= 2) {
-    r.kind = "walls";
-    r.units = static_cast<long>(walls.size());
-    for (size_t c = 0; c < r.unit.size(); ++c) r.unit[c] = s.wall[c];
-    return r;
+std::vector<RadiusStatistics> radius_statistics(const CellLayout& l, const Eigen::MatrixXd& pressure, double alpha,
+                                                double force_mean, double force_sigma, bool references,
+                                                double tolerance) {
+  std::vector<RadiusStatistics> out(l.r_star.size());
+  double wall_contacts = 0;
+  for (long n : l.wall_contacts) wall_contacts += static_cast<double>(n);
+  wall_contacts /= static_cast<double>(std::max<size_t>(1, l.wall_contacts.size()));
+  std::vector<double> values(l.used.size()), n_of(l.used.size());
+  for (size_t k = 0; k < l.r_star.size(); ++k) {
+    const auto kk = static_cast<Eigen::Index>(k);
+    RadiusStatistics& r = out[k];
+    r.r_star = l.r_star[k];
+    if (l.used.empty()) continue;
+    for (size_t i = 0; i < l.used.size(); ++i) {
+      values[i] = pressure(l.used[i], kk);
+      n_of[i] = l.count(l.used[i], kk);
+    }
+    fill_radius(r, n_of, values, alpha, tolerance);
+    if (references) fill_references(r, alpha, force_mean, force_sigma, l.r_unit, wall_contacts);
   }
-  r.kind = "spatial blocks of one wall";
-  const double side = 2.0 * r_max_star * walls[0].wall.r_max;
-  const int nx = std::max(1, static_cast<int>(std::ceil(walls[0].wall.lx / side)));
-  std::map<int, int> dense;
-  for (size_t c = 0; c < r.unit.size(); ++c) {
-    const int bx = static_cast<int>(s.centre(0, static_cast<Eigen::Index>(c)) / side);
-    const int by = static_cast<int>(s.centre(1, static_cast<Eigen::Index>(c)) / side);
-    r.unit[c] = dense.emplace(by * nx + bx, static_cast<int>(dense.size())).first->second;
-  }
-  r.units = static_cast<long>(dense.size());
-  return r;
+  return out;
 }
 
 std::vector<RadiusStatistics> radius_statistics(const CellSamples& s, const std::vector<std::vector<int>>& rows,
                                                 double alpha, double force_mean, double force_sigma,
                                                 bool references, double tolerance) {
   std::vector<RadiusStatistics> out(s.r_star.size());
-  std::vector<double> values;
+  std::vector<double> values, n_of;
   for (size_t k = 0; k < s.r_star.size(); ++k) {
     const auto kk = static_cast<Eigen::Index>(k);
     RadiusStatistics& r = out[k];
     r.r_star = s.r_star[k];
-    const auto& used = rows[k];
-    r.cells = static_cast<long>(used.size());
-    if (used.empty()) continue;
-    double sn = 0, sn2 = 0, sp = 0, sp2 = 0;
+    if (rows[k].empty()) continue;
     values.clear();
-    for (int c : used) {
-      const double n = s.count(c, kk), p = s.pressure(c, kk);
-      sn += n;
-      sn2 += n * n;
-      sp += p;
-      sp2 += p * p;
-      values.push_back(p);
+    n_of.clear();
+    for (int c : rows[k]) {
+      values.push_back(s.pressure(c, kk));
+      n_of.push_back(s.count(c, kk));
     }
-    const double m = static_cast<double>(used.size());
-    r.mean_n = sn / m;
-    r.var_n = std::max(0.0, sn2 / m - r.mean_n * r.mean_n);
-    r.mu_p = sp / m;
-    r.sigma_p = std::sqrt(std::max(0.0, sp2 / m - r.mu_p * r.mu_p));  // population σ, as the paper
-    if (tolerance > 0) {
-      long inside = 0;
-      for (double p : values) inside += std::abs(p - r.mu_p) <= tolerance * r.mu_p;
-      r.coverage = static_cast<double>(inside) / m;
-    }
-    r.delta_alpha = central_half_width(values, alpha);
-    r.delta_rel = r.mu_p > 0 ? r.delta_alpha / r.mu_p : 0;
-    r.sigma_rel = r.mu_p > 0 ? r.sigma_p / r.mu_p : 0;
-    if (!references) continue;
-    const double cv = force_mean > 0 ? force_sigma / force_mean : 0;
-    r.clt_sigma_rel = r.mean_n > 0 ? cv / std::sqrt(r.mean_n) : 0;
-    const double z = alpha > 0 ? normal_quantile(1.0 - alpha / 2) : expected_normal_maximum(r.cells);
-    r.clt_delta_rel = z * r.clt_sigma_rel;
-    const double radius = r.r_star * s.r_unit;
-    r.compound_sigma_p =
-        std::sqrt(r.mean_n * force_sigma * force_sigma + r.var_n * force_mean * force_mean) / (kPi * radius * radius);
+    fill_radius(r, n_of, values, alpha, tolerance);
+    if (references) fill_references(r, alpha, force_mean, force_sigma, s.r_unit, 0);
   }
   return out;
 }
 
-namespace {
-
-// The points of the two power laws: (δ_α/μ_P, <n>) and (R*, σ_P/μ_P), radii without spread left out.
-struct PowerLawPoints {
-  std::vector<double> x, y;
-};
-
-PowerLawPoints n_delta_points(const std::vector<RadiusStatistics>& r) {
-  PowerLawPoints p;
-  for (const auto& s : r)
-    if (s.delta_rel > 0 && s.mean_n > 0) {
-      p.x.push_back(s.delta_rel);
-      p.y.push_back(s.mean_n);
-    }
-  return p;
-}
-
-PowerLawPoints sigma_r_points(const std::vector<RadiusStatistics>& r) {
-  PowerLawPoints p;
-  for (const auto& s : r)
-    if (s.sigma_rel > 0) {
-      p.x.push_back(s.r_star);
-      p.y.push_back(s.sigma_rel);
-    }
-  return p;
-}
-
-}  // namespace
-
-PowerLawFit n_delta_fit(const std::vector<RadiusStatistics>& r, double confidence) {
-  const PowerLawPoints p = n_delta_points(r);
-  if (p.x.size() < 3) throw NumericalError("n(δ) exponent: fewer than three radii with δ_α > 0");
-  return fit_power_law(p.x, p.y, {}, confidence);
-}
-
-PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double confidence) {
-  const PowerLawPoints p = sigma_r_points(r);
-  if (p.x.size() < 3) throw NumericalError("σ(R) exponent: fewer than three radii with σ_P > 0");
-  return fit_power_law(p.x, p.y, {}, confidence);
-}
-
-std::vector<std::vector<RadiusStatistics>> bootstrap_statistics(const CellSamples& s, const Resampling& res,
-                                                                double alpha, double tolerance, int resamples,
-                                                                std::uint64_t seed) {
-  const size_t k_count = s.r_star.size();
-  const auto units = static_cast<size_t>(res.units);
-  std::vector<std::vector<std::vector<int>>> by_unit(k_count, std::vector<std::vector<int>>(units));
-  for (size_t k = 0; k < k_count; ++k)
-    for (int c : s.used[k]) by_unit[k][static_cast<size_t>(res.unit[c])].push_back(c);
-  const bool summaries = alpha <= 0 && tolerance <= 0;
-  std::vector<std::vector<Summary>> summary;
-  if (summaries) {
-    summary.assign(k_count, std::vector<Summary>(units));
-    for (size_t k = 0; k < k_count; ++k)
-      for (size_t u = 0; u < units; ++u)
-        for (int c : by_unit[k][u]) {
-          const double p = s.pressure(c, static_cast<Eigen::Index>(k));
-          Summary one;
-          one.cells = 1;
-          one.sn = s.count(c, static_cast<Eigen::Index>(k));
-          one.sp = p;
-          one.sp2 = p * p;
-          one.pmin = one.pmax = p;
-          summary[k][u].add(one);
-        }
+PowerLawFit n_delta_fit(const std::vector<RadiusStatistics>& r, double n_min, double confidence) {
+  const PowerLawPoints p = fit_points(r, n_min);
+  require_points(p, n_min, "n(δ)");
+  // ln δ = a + b ln n  ⇔  n = A δ^s with s = 1/b, A = exp(-a/b).
+  const PowerLawFit inv = fit_power_law(p.n, p.delta, {}, confidence);
+  if (!(inv.exponent < 0 || inv.exponent > 0)) throw NumericalError("n(δ) exponent: δ does not change with <n>");
+  PowerLawFit f = inv;
+  const double b = inv.exponent;
+  f.exponent = 1.0 / b;
+  f.exponent_stderr = inv.exponent_stderr / (b * b);
+  // The interval of b maps to one of s when it does not contain 0; otherwise s is unbounded.
+  if (inv.ci_low * inv.ci_high > 0) {
+    f.ci_low = std::min(1.0 / inv.ci_low, 1.0 / inv.ci_high);
+    f.ci_high = std::max(1.0 / inv.ci_low, 1.0 / inv.ci_high);
+  } else {
+    f.ci_low = -std::numeric_limits<double>::infinity();
+    f.ci_high = std::numeric_limits<double>::infinity();
   }
-  std::vector<std::vector<RadiusStatistics>> out(static_cast<size_t>(std::max(0, resamples)));
-#pragma omp parallel for schedule(static)
-  for (int b = 0; b < resamples; ++b) {
-    Rng rng = make_stream(seed, 0x626f6f74ULL + static_cast<std::uint64_t>(b));
-    std::vector<size_t> draw(units);
-    for (auto& d : draw) d = std::min(static_cast<size_t>(uniform01(rng) * static_cast<double>(units)), units - 1);
-    if (!summaries) {
-      std::vector<std::vector<int>> rows(k_count);
-      for (size_t k = 0; k < k_count; ++k)
-        for (size_t d : draw) rows[k].insert(rows[k].end(), by_unit[k][d].begin(), by_unit[k][d].end());
-      out[b] = radius_statistics(s, rows, alpha, 0, 0, false, tolerance);
-      continue;
-    }
-    auto& st = out[b];
-    st.resize(k_count);
-    for (size_t k = 0; k < k_count; ++k) {
-      Summary t;
-      for (size_t d : draw) t.add(summary[k][d]);
-      RadiusStatistics& r = st[k];
-      r.r_star = s.r_star[k];
-      r.cells = static_cast<long>(t.cells);
-      if (t.cells == 0) continue;
-      r.mean_n = t.sn / t.cells;
-      r.mu_p = t.sp / t.cells;
-      r.sigma_p = std::sqrt(std::max(0.0, t.sp2 / t.cells - r.mu_p * r.mu_p));
-      r.delta_alpha = 0.5 * (t.pmax - t.pmin);
-      r.delta_rel = r.mu_p > 0 ? r.delta_alpha / r.mu_p : 0;
-      r.sigma_rel = r.mu_p > 0 ? r.sigma_p / r.mu_p : 0;
-    }
+  f.prefactor = std::exp(-std::log(inv.prefactor) / b);
+  f.prefactor_stderr = kNoValue;
+  return f;
+}
+
+PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double n_min, double confidence) {
+  const PowerLawPoints p = fit_points(r, n_min);
+  require_points(p, n_min, "σ(R)");
+  return fit_power_law(p.r, p.sigma, {}, confidence);
+}
+
+EnsembleExponents ensemble_exponents(const CellLayout& layout, const ForceEnsemble& model, int realisations,
+                                     double alpha, double n_min, std::uint64_t seed, std::uint64_t stream_base) {
+  EnsembleExponents e;
+  e.n_delta.assign(static_cast<size_t>(std::max(0, realisations)), kNoValue);
+  e.sigma_r = e.n_delta;
+#pragma omp parallel for schedule(dynamic)
+  for (int k = 0; k < realisations; ++k) {
+    Rng rng = make_stream(seed, stream_base + static_cast<std::uint64_t>(k));
+    const std::vector<Eigen::VectorXd> forces = model.draw(rng);
+    std::vector<const Eigen::VectorXd*> f;
+    for (const auto& v : forces) f.push_back(&v);
+    const auto st = radius_statistics(layout, layout.pressures(f), alpha, 0, 0, false);
+    std::tie(e.n_delta[static_cast<size_t>(k)], e.sigma_r[static_cast<size_t>(k)]) = exponents_or_nan(st, n_min);
   }
-  return out;
+  for (size_t k = 0; k < e.n_delta.size(); ++k) e.failed += !(std::isfinite(e.n_delta[k]) && std::isfinite(e.sigma_r[k]));
+  return e;
+}
+
+NullStatistic rank_test(double observed, const std::vector<double>& ensemble) {
+  NullStatistic s;
+  s.observed = observed;
+  std::vector<double> ok;
+  for (double x : ensemble)
+    if (std::isfinite(x)) ok.push_back(x);
+  if (ok.empty() || !std::isfinite(observed)) return s;
+  long below = 0, above = 0;
+  double m = 0, m2 = 0;
+  for (double x : ok) {
+    below += x <= observed;
+    above += x >= observed;
+    m += x;
+  }
+  m /= static_cast<double>(ok.size());
+  for (double x : ok) m2 += (x - m) * (x - m);
+  s.mean = m;
+  s.sd = ok.size() > 1 ? std::sqrt(m2 / static_cast<double>(ok.size() - 1)) : kNoValue;
+  const double k1 = static_cast<double>(ok.size()) + 1;
+  s.p_value = std::min(1.0, 2.0 * static_cast<double>(std::min(below, above) + 1) / k1);
+  return s;
 }
 
 CellAnalysis analyse_pressure_cells(const std::vector<WallForceField>& walls, const AnalysisOptions& opt) {
   if (walls.empty()) throw InputError("no wall force fields to analyse");
   if (!(opt.alpha >= 0 && opt.alpha < 1)) throw InputError("--alpha must be in [0, 1)");
+  if (!(opt.n_min >= 1)) throw InputError("--n-min must be >= 1");
+  if (opt.bootstrap != 0 && opt.bootstrap < kMinIntervalRealisations)
+    throw InputError("--bootstrap " + std::to_string(opt.bootstrap) + ": an interval needs at least " +
+                     std::to_string(kMinIntervalRealisations) + " realisations (0: no interval)");
+  if (!opt.nulls.empty() && opt.ensemble < 19)
+    throw InputError("--ensemble " + std::to_string(opt.ensemble) +
+                     ": a two-sided rank test at 5 % needs at least 39 realisations; 19 is the floor");
   CellAnalysis a;
   a.walls = static_cast<long>(walls.size());
+  a.n_min = opt.n_min;
   pooled_force_moments(walls, a.force_mean, a.force_sigma, a.contacts);
 
   CellOptions copt = opt.cells;
   copt.seed = opt.seed;
-  const CellSamples s = sample_pressure_cells(walls, copt);
-  a.centres = static_cast<long>(s.pressure.rows());
-  a.radii = radius_statistics(s, s.used, opt.alpha, a.force_mean, a.force_sigma);
+  const CellLayout layout = make_cell_layout(walls, copt);
+  a.centres = layout.centres();
+  a.cells_used = static_cast<long>(layout.used.size());
+  if (layout.estimator == CellEstimator::independent) {
+    if (a.cells_used < kMinIndependentCells) {
+      std::ostringstream m;
+      m << "--cells independent: only " << a.cells_used << " non-overlapping cells of radius R*_max = "
+        << opt.cells.r_max << " fit on these walls (the minimum is " << kMinIndependentCells
+        << "); lower --r-max or add walls";
+      throw InputError(m.str());
+    }
+    if (a.cells_used < kFewCells)
+      a.warnings.push_back("only " + std::to_string(a.cells_used) + " independent cells (fewer than " +
+                           std::to_string(kFewCells) + "): δ_α rests on few values");
+  }
+  a.radii = radius_statistics(layout, layout.pressures(walls), opt.alpha, a.force_mean, a.force_sigma);
   for (const auto& r : a.radii)
     if (r.cells < 2)
       throw NumericalError("R* = " + std::to_string(r.r_star) + " has fewer than two cells: no spread to measure");
-  const PowerLawFit nd_fit = n_delta_fit(a.radii, opt.ci_level), sr_fit = sigma_r_fit(a.radii, opt.ci_level);
-  auto set_fit = [](ExponentEstimate& e, const PowerLawFit& f) {
-    e.value = f.exponent;
-    e.lsq_stderr = f.exponent_stderr;
-    e.lsq_ci_low = f.ci_low;
-    e.lsq_ci_high = f.ci_high;
-  };
-  set_fit(a.n_delta, nd_fit);
-  set_fit(a.sigma_r, sr_fit);
+  a.covered_fraction = a.radii.back().covered_fraction;
+  if (a.covered_fraction > kCoveredFractionFlag)
+    a.warnings.push_back("a cell at R*_max holds " + percent(a.covered_fraction) + " of a wall's contacts (more than " +
+                         percent(kCoveredFractionFlag) + "): finite-population effects steepen σ_P(R)");
+  {
+    const PowerLawPoints p = fit_points(a.radii, opt.n_min);
+    a.fit_points = static_cast<int>(p.n.size());
+    a.fit_start_r_star = p.r.empty() ? kNoValue : p.r.front();
+  }
+  set_least_squares(a.n_delta, n_delta_fit(a.radii, opt.n_min, opt.ci_level));
+  set_least_squares(a.sigma_r, sigma_r_fit(a.radii, opt.n_min, opt.ci_level));
 
-  const Resampling res = resampling_units(s, walls, opt.cells.r_max);
-  a.resampling = res.kind;
-  a.resampling_units = res.units;
-  if (opt.bootstrap <= 0 || res.units < 2) {
-    a.resamples = 0;
-    a.n_delta.ci_low = a.n_delta.ci_high = a.n_delta.value;
-    a.sigma_r.ci_low = a.sigma_r.ci_high = a.sigma_r.value;
-    return a;
+  // Interval: the model's realisations on the same positions.
+  const int needed = (9 * std::max(opt.bootstrap, 1) + 9) / 10;  // at most 10 % failed realisations
+  if (opt.bootstrap == 0 || !opt.interval_model) {
+    a.n_delta.no_interval = a.sigma_r.no_interval =
+        opt.bootstrap == 0 ? "no interval asked (--bootstrap 0)" : "no interval model given";
+  } else {
+    const auto model = opt.interval_model(walls);
+    a.interval_method = "parametric bootstrap on the input's positions: " + model->description() +
+                        "; pivot interval from the realisations' quantiles";
+    const auto e = ensemble_exponents(layout, *model, opt.bootstrap, opt.alpha, opt.n_min, opt.seed, kIntervalStreams);
+    a.interval_realisations = opt.bootstrap - e.failed;
+    set_interval(a.n_delta, e.n_delta, opt.ci_level, needed, true);
+    set_interval(a.sigma_r, e.sigma_r, opt.ci_level, needed, false);
   }
-  const auto boot = bootstrap_statistics(s, res, opt.alpha, 0, opt.bootstrap, opt.seed);
-  std::vector<double> nd, sr;
-  for (const auto& st : boot) {
-    try {
-      const double x = n_delta_fit(st).exponent, y = sigma_r_fit(st).exponent;
-      nd.push_back(x);
-      sr.push_back(y);
-    } catch (const NumericalError&) {  // a resample without three usable radii
-    }
+  // Null tests.
+  for (size_t i = 0; i < opt.nulls.size(); ++i) {
+    const auto model = opt.nulls[i](walls);
+    const auto e = ensemble_exponents(layout, *model, opt.ensemble, opt.alpha, opt.n_min, opt.seed,
+                                      kNullStreams + (static_cast<std::uint64_t>(i) << 24));
+    NullTest t;
+    t.model = model->name();
+    t.description = model->description();
+    t.failed = e.failed;
+    t.realisations = opt.ensemble - e.failed;
+    t.n_delta = rank_test(a.n_delta.value, e.n_delta);
+    t.sigma_r = rank_test(a.sigma_r.value, e.sigma_r);
+    a.null_tests.push_back(t);
   }
-  if (nd.size() < boot.size() / 2)
-    throw NumericalError("bootstrap: more than half of the resamples left no usable radius");
-  fill_interval(a.n_delta, nd, opt.ci_level);
-  fill_interval(a.sigma_r, sr, opt.ci_level);
-  a.resamples = static_cast<int>(nd.size());
   return a;
 }
 

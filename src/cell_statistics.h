@@ -1,26 +1,66 @@
-// Statistics of pressure-cell samples and the two power laws the paper reads from them.
+// Statistics of pressure-cell samples, the two power laws the paper reads from them, their
+// calibrated intervals and the same-position null tests (DESIGN.md, "Inference").
 //
 // Per radius R over the estimator's cells: <n>, Var(n), μ_P, σ_P, δ_α (src/sample_statistics.h),
-// δ_α/μ_P, and three references:
+// δ_α/μ_P, and references:
 //   CLT (eq. 9):     σ_P/μ_P = (σ_w/<f>) / sqrt(<n>), δ_α/μ_P = Φ⁻¹(1-α/2) σ_P/μ_P for α > 0 and
 //                    E[max of m normals] σ_P/μ_P for α = 0 (m cells), i.e. n = 2 (P_f/δ)² ierf²(1-α);
+//   finite population: the CLT times sqrt((N - <n>)/(N - 1)), N the contacts of a wall: a cell that
+//                    holds a fraction n/N of a wall whose total is fixed (local slope -N/(N-n));
 //   compound iid:    σ_P² = (<n> Var(f) + Var(n) <f>²) / (π R²)², the exact variance of a random
 //                    sum of iid forces over a random number of contacts;
 // with σ_w, <f> the pooled force moments of all contacts of all walls.
-// Exponents: power laws <n> ∝ (δ_α/μ_P)^s (CLT: s = -2) and σ_P/μ_P ∝ R*^t (CLT: t = -1) over the
-// radius grid, fitted by src/power_law.h (every replicate too). Their 95 % intervals come from a percentile
-// bootstrap over walls (>= 2 walls: each resample draws whole walls, so the dependence of overlapping
-// cells within a wall is kept) or, for a single wall, over square spatial blocks of side 2 R_max.
+//
+// Exponents, over the radii whose <n> >= n_min (the fitted range starts where cells hold enough
+// contacts for the sums to be near-Gaussian; the report says where):
+//   s of <n> ∝ (δ_α/μ_P)^s: ln(δ_α/μ_P) regressed on ln<n>, s = 1/slope. Why this direction:
+//     <n>(R) is a mean over many cells and nearly exact, while δ_α (a range or a quantile spread
+//     of few cells) carries the noise; least squares of ln<n> on ln δ puts the noise in the
+//     regressor and attenuates |s| (regression dilution, towards the paper's -1.5). Measured on
+//     iid forces with independent cells: -1.81 the old way, -2.05 this way.
+//   t of σ_P/μ_P ∝ R*^t: ln(σ_P/μ_P) on ln R* (R* is exact).
+// Both by src/power_law.h (least squares in log space).
+//
+// Intervals: a parametric bootstrap on the same positions. The interval model (a ForceEnsemble,
+// normally the covariance-matched Gaussian-copula field with the walls' empirical marginals,
+// models/null_ensembles.h) gives K realisations on exactly the input's positions, each analysed
+// with the same estimator, grid and fit range; the interval is the pivot [θ̂ - (q97.5 - m*),
+// θ̂ - (q2.5 - m*)], q and m* the quantiles and mean of the K realisations. For s = 1/b the pivot
+// is taken on the slope b and mapped back (s = 1/b has no mean when b's law reaches 0: on a
+// correlated GRF with independent cells its sd over realisations was 27); the interval then covers
+// s* = 1/E[b̂], and it is (-inf, inf) when b's interval reaches 0. Why not the old percentile bootstrap over walls or
+// blocks: six walls are six units and blocks of side 2 R_max on a 28-wide wall are four dependent
+// ones, and a range statistic resampled by percentiles gives one-sided intervals (every resampled
+// range is <= the original); its coverage was 78-90 %. The coverage of this method is measured in
+// tests/test_interval_coverage.cc on the study set-ups (iid and correlated GRF forces, both
+// estimators, six walls of L = 28.45 r_max).
+//
+// Null tests: K realisations of each null model on the same positions, the same estimator, grid,
+// fit range and number of fields; two-sided rank p-values p = min(1, 2 min(1 + #{θ_k <= θ},
+// 1 + #{θ_k >= θ}) / (K + 1)).
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "src/cell_layout.h"
+#include "src/force_ensemble.h"
 #include "src/power_law.h"
 #include "src/pressure_cells.h"
 
 namespace granforce {
+
+// Fewer interval realisations than this cannot resolve a 95 % interval's width (the standard
+// deviation of σ* is σ*/sqrt(2K): 7 % at K = 100); --bootstrap below it is refused.
+constexpr int kMinIntervalRealisations = 100;
+// Independent cells: fewer than this many cells in total is refused, fewer than kFewCells flagged.
+constexpr long kMinIndependentCells = 10;
+constexpr long kFewCells = 30;
+// A cell at R*_max holding more than this fraction of a wall's contacts is flagged.
+constexpr double kCoveredFractionFlag = 0.10;
 
 struct RadiusStatistics {
   double r_star = 0;
@@ -32,44 +72,74 @@ struct RadiusStatistics {
   double sigma_rel = 0;        // σ_P / μ_P
   double clt_sigma_rel = 0;    // CLT σ_P / μ_P
   double clt_delta_rel = 0;    // CLT δ_α / μ_P
+  double fpc_sigma_rel = 0;    // CLT σ_P / μ_P with the finite-population factor
+  double covered_fraction = 0; // <n> / N (N: mean contacts per wall)
   double compound_sigma_p = 0; // compound-iid σ_P
   double coverage = 0;         // fraction of cells with |P - μ_P| <= tolerance μ_P (if asked)
 };
 
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+
 struct ExponentEstimate {
-  double value = 0;
-  double ci_low = 0, ci_high = 0;  // percentile bootstrap interval at `ci_level`
-  double boot_stderr = 0;          // standard deviation of the bootstrap replicates
+  double value = kNoValue;
+  bool has_interval = false;
+  double ci_low = kNoValue, ci_high = kNoValue;  // the pivot interval (NaN without an interval)
+  double model_stderr = kNoValue;                // σ*: spread over the interval model's realisations
+  std::string no_interval;                       // why there is none
   // The least-squares interval of the same fit (Student t over the radius grid). It treats the
   // nested cells' points as independent, so it is too narrow; shown for comparison only.
-  double lsq_stderr = 0, lsq_ci_low = 0, lsq_ci_high = 0;
+  double lsq_stderr = kNoValue, lsq_ci_low = kNoValue, lsq_ci_high = kNoValue;
+};
+
+struct NullStatistic {
+  double observed = kNoValue, p_value = kNoValue, mean = kNoValue, sd = kNoValue;
+};
+
+struct NullTest {
+  std::string model, description;
+  int realisations = 0;   // that gave both exponents
+  int failed = 0;         // realisations without three usable radii
+  NullStatistic n_delta, sigma_r;
 };
 
 struct AnalysisOptions {
   CellOptions cells;
   double alpha = 0;
-  int bootstrap = 1000;      // resamples for the exponent intervals (0: no interval)
+  double n_min = 5;                 // fit radii with <n> >= n_min
+  int bootstrap = 200;              // realisations of the interval model (0: no interval)
   double ci_level = 0.95;
-  std::uint64_t seed = 1;    // bootstrap streams
+  std::uint64_t seed = 1;           // independent-cell order, interval and null streams
+  ForceEnsembleFactory interval_model;           // empty: no interval
+  std::vector<ForceEnsembleFactory> nulls;       // same-position null ensembles
+  int ensemble = 99;                             // realisations per null
 };
 
 struct CellAnalysis {
   std::vector<RadiusStatistics> radii;
-  long centres = 0;          // eligible centres (paper estimator: cells at every R)
+  long centres = 0;          // eligible centres
+  long cells_used = 0;       // m: cells the estimator reads at every R
   long contacts = 0;         // all contacts of all walls
   long walls = 0;
   double force_mean = 0, force_sigma = 0;
+  double n_min = 0, fit_start_r_star = 0;  // the fitted range starts at the first R* with <n> >= n_min
+  int fit_points = 0;
+  double covered_fraction = 0;             // <n>/N at R*_max
   ExponentEstimate n_delta, sigma_r;
-  std::string resampling;    // "walls" or "spatial blocks of one wall"
-  long resampling_units = 0;
-  int resamples = 0;
+  std::string interval_method;             // empty: no interval
+  int interval_realisations = 0;
+  std::vector<NullTest> null_tests;
+  std::vector<std::string> warnings;       // flags a reader must see (few cells, covered fraction, ...)
 };
 
 CellAnalysis analyse_pressure_cells(const std::vector<WallForceField>& walls, const AnalysisOptions& opt);
 
-// Per-radius statistics of given samples; rows[k] lists the cells used at radius k (a bootstrap
-// resample repeats rows). `references` adds the CLT and compound-iid columns; tolerance > 0 fills
-// `coverage`.
+// Per-radius statistics of given pressures over the rows `used` (the same at every radius).
+// `references` adds the CLT, finite-population and compound-iid columns (wall_contacts: N per
+// wall); tolerance > 0 fills `coverage`.
+std::vector<RadiusStatistics> radius_statistics(const CellLayout& layout, const Eigen::MatrixXd& pressure,
+                                                double alpha, double force_mean, double force_sigma,
+                                                bool references = true, double tolerance = 0);
+// The same for CellSamples, rows[k] the cells used at radius k (tests, benchmarks).
 std::vector<RadiusStatistics> radius_statistics(const CellSamples& s, const std::vector<std::vector<int>>& rows,
                                                 double alpha, double force_mean, double force_sigma,
                                                 bool references = true, double tolerance = 0);
@@ -77,24 +147,23 @@ std::vector<RadiusStatistics> radius_statistics(const CellSamples& s, const std:
 // Pooled force moments <f>, σ_w over every contact of every wall.
 void pooled_force_moments(const std::vector<WallForceField>& walls, double& mean, double& sigma, long& contacts);
 
-// The bootstrap's resampling units: walls when there are several, else square blocks of side
-// 2 R_max of the one wall.
-struct Resampling {
-  std::vector<int> unit;  // per centre
-  long units = 0;
-  std::string kind;
+// The two power laws over the radii with <n> >= n_min (radii without a positive spread are left
+// out). n_delta_fit returns the law <n> = A (δ_α/μ_P)^s from the regression of ln δ on ln <n>
+// (exponent s = 1/slope, its least-squares error by the delta method). Throws NumericalError with
+// fewer than three usable radii.
+PowerLawFit n_delta_fit(const std::vector<RadiusStatistics>& r, double n_min, double confidence = 0.95);
+PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double n_min, double confidence = 0.95);
+
+// Exponents of K realisations of `model` on the layout (stream `stream_base + k` of `seed`, so the
+// result is the same for any thread count); NaN where a realisation has no three usable radii.
+struct EnsembleExponents {
+  std::vector<double> n_delta, sigma_r;
+  int failed = 0;
 };
-Resampling resampling_units(const CellSamples& s, const std::vector<WallForceField>& walls, double r_max_star);
+EnsembleExponents ensemble_exponents(const CellLayout& layout, const ForceEnsemble& model, int realisations,
+                                     double alpha, double n_min, std::uint64_t seed, std::uint64_t stream_base);
 
-// B resamples of the measured per-radius statistics (no reference columns); resample b draws the
-// units from stream (seed, b), so the result is the same for any thread count.
-std::vector<std::vector<RadiusStatistics>> bootstrap_statistics(const CellSamples& s, const Resampling& r,
-                                                                double alpha, double tolerance, int resamples,
-                                                                std::uint64_t seed);
-
-// The two power laws from per-radius statistics (src/power_law.h); radii without a positive
-// spread are left out. Throws NumericalError with fewer than three usable radii.
-PowerLawFit n_delta_fit(const std::vector<RadiusStatistics>& r, double confidence = 0.95);
-PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double confidence = 0.95);
+// Two-sided rank p-value of `observed` among the finite values of `ensemble`, with their mean and sd.
+NullStatistic rank_test(double observed, const std::vector<double>& ensemble);
 
 }  // namespace granforce

@@ -1,5 +1,6 @@
 #include "src/exponent_scan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -46,8 +47,28 @@ std::vector<ExponentScanRow> exponent_scan(const std::vector<WallForceField>& wa
 
 std::string format_estimate(const ExponentEstimate& e) {
   char b[96];
-  std::snprintf(b, sizeof b, "%.3f [%.3f, %.3f]", e.value, e.ci_low, e.ci_high);
+  if (e.has_interval)
+    std::snprintf(b, sizeof b, "%.3f [%.3f, %.3f]", e.value, e.ci_low, e.ci_high);
+  else
+    std::snprintf(b, sizeof b, "%.3f (no interval)", e.value);
   return b;
+}
+
+std::string format_null_p(const CellAnalysis& a, const std::string& model, bool n_delta) {
+  for (const auto& t : a.null_tests)
+    if (t.model == model) {
+      const auto& s = n_delta ? t.n_delta : t.sigma_r;
+      char b[96];
+      std::snprintf(b, sizeof b, "%.3f (null %.3f ± %.3f)", s.p_value, s.mean, s.sd);
+      return b;
+    }
+  return "—";
+}
+
+const NullTest* find_null_test(const CellAnalysis& a, const std::string& model) {
+  for (const auto& t : a.null_tests)
+    if (t.model == model) return &t;
+  return nullptr;
 }
 
 namespace {
@@ -63,16 +84,19 @@ std::string exponent_scan_csv(const std::vector<ExponentScanRow>& rows, bool hea
   o.precision(10);
   if (header)
     o << "label,estimator,r_max_cells,wall_length,r_max_over_l,centres,walls,n_delta,n_delta_low,n_delta_high,"
-         "sigma_r,sigma_r_low,sigma_r_high,error\n";
+         "sigma_r,sigma_r_low,sigma_r_high,error,cells_used,covered_fraction,n_delta_p_shuffle,sigma_r_p_shuffle\n";
   for (const auto& r : rows) {
     const auto& a = r.analysis;
     o << quoted(r.label) << ',' << r.estimator << ',' << r.r_max_cells << ',' << r.wall_length << ','
       << r.r_max_over_l() << ',' << a.centres << ',' << a.walls << ',';
     if (r.error.empty())
       o << a.n_delta.value << ',' << a.n_delta.ci_low << ',' << a.n_delta.ci_high << ',' << a.sigma_r.value << ','
-        << a.sigma_r.ci_low << ',' << a.sigma_r.ci_high << ",\"\"\n";
+        << a.sigma_r.ci_low << ',' << a.sigma_r.ci_high << ",\"\"";
     else
-      o << "nan,nan,nan,nan,nan,nan," << quoted(r.error) << "\n";
+      o << "nan,nan,nan,nan,nan,nan," << quoted(r.error);
+    const NullTest* t = find_null_test(a, "shuffle");
+    o << ',' << a.cells_used << ',' << a.covered_fraction << ',' << (t ? t->n_delta.p_value : kNoValue) << ','
+      << (t ? t->sigma_r.p_value : kNoValue) << "\n";
   }
   return o.str();
 }
@@ -92,21 +116,42 @@ std::string radius_scan_csv(const std::vector<ExponentScanRow>& rows, bool heade
 }
 
 std::string exponent_scan_markdown(const std::vector<ExponentScanRow>& rows) {
+  std::vector<std::string> nulls;
+  for (const auto& r : rows)
+    for (const auto& t : r.analysis.null_tests)
+      if (std::find(nulls.begin(), nulls.end(), t.model) == nulls.end()) nulls.push_back(t.model);
   std::ostringstream o;
-  o << "| walls | estimator | R*_max | R_max/L | centres | n ∝ δ^s: s [95 % CI] | excludes -2 | σ_P/μ_P ∝ R^t: t [95 % CI] "
-       "| excludes -1 |\n| --- | --- | ---: | ---: | ---: | --- | --- | --- | --- |\n";
+  o << "| walls | estimator | R*_max | R_max/L | cells | n/N at R*_max | n ∝ δ^s: s [95 % CI] | σ_P/μ_P ∝ R^t: t [95 % CI] |";
+  for (const auto& n : nulls) o << " p(s) vs " << n << " | p(t) vs " << n << " |";
+  o << "\n| --- | --- | ---: | ---: | ---: | ---: | --- | --- |";
+  for (size_t i = 0; i < nulls.size(); ++i) o << " ---: | ---: |";
+  o << "\n";
   char b[64];
   for (const auto& r : rows) {
     std::snprintf(b, sizeof b, "%g | %.3f", r.r_max_cells, r.r_max_over_l());
     o << "| " << r.label << " | " << r.estimator << " | " << b << " | ";
     if (!r.error.empty()) {
-      o << "| failed: " << r.error << " | | | |\n";
+      o << "| | failed: " << r.error << " | |";
+      for (size_t i = 0; i < nulls.size(); ++i) o << " | |";
+      o << "\n";
       continue;
     }
     const auto& a = r.analysis;
-    o << a.centres << " | " << format_estimate(a.n_delta) << " | " << (excludes(a.n_delta, -2) ? "yes" : "no") << " | "
-      << format_estimate(a.sigma_r) << " | " << (excludes(a.sigma_r, -1) ? "yes" : "no") << " |\n";
+    std::snprintf(b, sizeof b, "%.1f %%", 100 * a.covered_fraction);
+    o << a.cells_used << " | " << b << " | " << format_estimate(a.n_delta) << " | " << format_estimate(a.sigma_r) << " |";
+    for (const auto& n : nulls) {
+      const NullTest* t = find_null_test(a, n);
+      if (!t) {
+        o << " — | — |";
+        continue;
+      }
+      std::snprintf(b, sizeof b, " %.3f | %.3f |", t->n_delta.p_value, t->sigma_r.p_value);
+      o << b;
+    }
+    o << "\n";
   }
+  o << "\np: two-sided rank p-value of the walls' exponent among the null's realisations on the same positions "
+       "(same estimator, grid, fit range and number of fields).\n";
   return o.str();
 }
 

@@ -4,8 +4,8 @@
 // Why: the paper's exponents depend on R_max (the largest cell, which also fixes the centres: all
 // contacts at least R_max from every edge) and on the wall size L; a finite-size question (H4),
 // the density and contact-law study (H5) and the figures of the paper (H2) all read the same scan,
-// so the anomaly is always stated with R_max/L beside it. "Away from" a reference value means the
-// 95 % bootstrap interval excludes it.
+// so the anomaly is always stated with R_max/L beside it. Verdicts rank the walls' exponents among
+// same-position null ensembles (AnalysisOptions::nulls), never against the CLT's -2 and -1.
 #pragma once
 
 #include <string>
@@ -38,8 +38,12 @@ double mean_wall_length(const std::vector<WallForceField>& walls);
 // Interval of e excludes v.
 inline bool excludes(const ExponentEstimate& e, double v) { return v < e.ci_low || v > e.ci_high; }
 
-// "-1.512 [-1.60, -1.43]"
+// "-1.512 [-1.60, -1.43]", or "-1.512 (no interval)".
 std::string format_estimate(const ExponentEstimate& e);
+// The null test of `model` in the analysis, or null.
+const NullTest* find_null_test(const CellAnalysis& a, const std::string& model);
+// "0.030 (null -1.86 ± 0.19)" for s (n_delta) or t, "—" without that null.
+std::string format_null_p(const CellAnalysis& a, const std::string& model, bool n_delta);
 
 // CSV: label,estimator,r_max_cells,wall_length,r_max_over_l,centres,walls,n_delta,n_delta_low,
 //      n_delta_high,sigma_r,sigma_r_low,sigma_r_high,error
@@ -47,7 +51,7 @@ std::string exponent_scan_csv(const std::vector<ExponentScanRow>& rows, bool hea
 // CSV per radius: label,estimator,r_max_cells,r_star,cells,mean_n,mu_p,sigma_p,sigma_rel,delta_rel,
 //      clt_sigma_rel,clt_delta_rel
 std::string radius_scan_csv(const std::vector<ExponentScanRow>& rows, bool header = true);
-// Markdown table with the exponents, their intervals and whether they exclude the CLT's -2 and -1.
+// Markdown table with the exponents, their intervals and the p-values of every null test.
 std::string exponent_scan_markdown(const std::vector<ExponentScanRow>& rows);
 
 }  // namespace granforce

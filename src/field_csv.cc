@@ -3,7 +3,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "src/atomic_file.h"
@@ -157,6 +159,27 @@ WallForceField read_field_csv(const std::string& path) {
 }
 
 std::vector<WallForceField> read_field_csvs(const std::vector<std::string>& paths) {
+  auto bytes_of = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) throw InputError(p + ": cannot open for reading");
+    std::ostringstream b;
+    b << in.rdbuf();
+    return b.str();
+  };
+  std::map<std::string, std::string> by_path;
+  std::map<size_t, std::string> by_hash;  // content hash -> first path; a hit is confirmed byte by byte
+  for (const auto& p : paths) {
+    std::error_code ec;
+    const auto canon = std::filesystem::weakly_canonical(p, ec).string();
+    const std::string key = ec ? p : canon;
+    if (!by_path.emplace(key, p).second)
+      throw InputError(p + ": given twice (also as " + by_path[key] + "); each wall may be pooled once");
+    const std::string bytes = bytes_of(p);
+    const size_t h = std::hash<std::string>{}(bytes);
+    const auto [it, fresh] = by_hash.emplace(h, p);
+    if (!fresh && bytes_of(it->second) == bytes)
+      throw InputError(p + ": the same content as " + it->second + "; each wall may be pooled once");
+  }
   std::vector<WallForceField> out;
   out.reserve(paths.size());
   for (const auto& p : paths) out.push_back(read_field_csv(p));

@@ -31,6 +31,8 @@ void format_field_csv(std::ostream& out, const WallForceField& field);
 // Atomic: temporary name, then rename.
 void write_field_csv(const std::string& path, const WallForceField& field);
 
+// Several fields to pool. The same file twice, by path or by content, is an InputError naming both:
+// it would count every contact twice and make the walls look like independent units.
 std::vector<WallForceField> read_field_csvs(const std::vector<std::string>& paths);
 
 }  // namespace granforce

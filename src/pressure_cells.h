@@ -6,15 +6,13 @@
 // serves every R <= R_max; a cell never spans two walls. Radii are R_k = r_min + k r_step (k = 0,
 // 1, ...) up to r_max, in units of the wall's r_max (R* = R / r_max).
 //
-// Estimators (the estimator is part of the experiment):
+// Estimators (the estimator is part of the experiment; src/cell_layout.h has the details):
 //   paper:       every eligible centre at every R, exactly as the paper; cells overlap, so the
 //                samples at large R are strongly dependent.
-//   independent: at each R a set of non-overlapping cells (centres pairwise >= 2R apart, greedy in
-//                a seeded random order); every R keeps the same number m of cells (the number the
-//                largest R allows), so range-based δ_0 is compared at equal sample size.
+//   independent: one nested set of m non-overlapping cells, chosen at R_max and used at every R.
 //
-// All radii come from one pass per centre: the neighbours within R_max, sorted by distance, with
-// prefix sums of their forces; n(R) and Σf(R) are then a binary search per R.
+// All radii come from one pass per centre (src/cell_layout.h): the neighbours within R_max,
+// sorted by distance; n(R) and Σf(R) are then running sums up to each R.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,7 +33,7 @@ struct CellOptions {
   double r_max = 10.0;  // R*_max: also fixes the eligible centres
   double r_step = 0.25;
   CellEstimator cells = CellEstimator::paper;
-  std::uint64_t seed = 1;  // order of the greedy non-overlapping selection
+  std::uint64_t seed = 1;  // order of the greedy non-overlapping selection (independent cells)
 };
 
 // Radii R*_k of the grid; throws InputError on an empty or inverted range.
@@ -51,7 +49,8 @@ struct CellSamples {
   Eigen::MatrixXd count;        // m x K: n_j(R_k)
   std::vector<int> wall;        // m: index of the centre's wall in the input
   Eigen::Matrix2Xd centre;      // m: centre positions (wall coordinates)
-  // Per radius, the rows (centres) the estimator uses: all rows for `paper`.
+  // Per radius, the rows (centres) the estimator uses: all rows for `paper`, the same nested set of
+  // non-overlapping cells at every radius for `independent`.
   std::vector<std::vector<int>> used;
   CellEstimator estimator = CellEstimator::paper;
 };

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "models/null_ensembles.h"
 #include "models/source_comparison.h"
 #include "models/study_walls.h"
 #include "src/atomic_file.h"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   CLI::App app{"H1: iid sources under both cell estimators at several R_max/L"};
   std::string out = "out/h1_clt_baseline";
   std::uint64_t seed = 1;
-  int threads = 0, walls_per_size = 6, realisations = 4, bootstrap = 400;
+  int threads = 0, walls_per_size = 6, realisations = 2, bootstrap = 200;
   double scale = 1, alpha = 0, r_min = 2;
   std::vector<double> sizes = {40, 80}, r_maxes = {6, 10, 13};
   app.add_option("--out", out, "output directory")->capture_default_str();
@@ -42,8 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads (0: default)")->capture_default_str();
   app.add_option("--scale", scale, "multiplies walls, realisations and bootstrap resamples")->capture_default_str();
   app.add_option("--walls", walls_per_size, "RSA walls per wall size")->capture_default_str();
-  app.add_option("--realisations", realisations, "fields per wall and source")->capture_default_str();
-  app.add_option("--bootstrap", bootstrap, "bootstrap resamples per interval")->capture_default_str();
+  app.add_option("--realisations", realisations, "sets of one field per wall, per source (analysed one by one)")->capture_default_str();
+  app.add_option("--bootstrap", bootstrap, "interval-model realisations per interval (>= 100)")->capture_default_str();
   app.add_option("--r-min", r_min, "smallest cell radius R*_min (small cells hold 1-3 contacts: not Gaussian)")
       ->capture_default_str();
   app.add_option("--alpha", alpha, "delta_alpha: 0 = half range (paper)")->capture_default_str();
@@ -96,20 +97,41 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "h1: skip L = %g, R*_max = %g (no centre)\n", L, rm);
           continue;
         }
-        ComparisonOptions co;
-        co.analysis.cells.r_min = r_min;
-        co.analysis.cells.r_max = rm;
-        co.analysis.cells.r_step = 0.5;
-        co.analysis.cells.seed = seed;
-        co.analysis.alpha = alpha;
-        co.analysis.bootstrap = nboot;
-        co.analysis.seed = seed;
-        co.realisations = nreal;
-        co.seed = seed + 1;
-        co.reference = "";
-        const auto rows = compare_sources(walls, {}, iid_sources(), co, [&](const std::string& m) {
-          std::fprintf(stderr, "h1: L = %g, R*_max = %g: %s\n", L, rm, m.c_str());
-        });
+        AnalysisOptions ao;
+        ao.cells.r_min = r_min;
+        ao.cells.r_max = rm;
+        ao.cells.r_step = 0.5;
+        ao.alpha = alpha;
+        ao.bootstrap = nboot;
+        ao.seed = seed;
+        ao.interval_model = interval_model_factory();
+        // One field per wall per source (the same number of fields as a measured set), each source
+        // from its own stream; `realisations` such sets are not pooled but analysed one by one.
+        std::vector<SourceRow> rows;
+        const auto sources = iid_sources();
+        for (int rep = 0; rep < nreal; ++rep)
+          for (size_t si = 0; si < sources.size(); ++si) {
+            const auto fields = source_fields(walls, {}, sources[si], seed + 1, (si << 16) | static_cast<std::uint64_t>(rep));
+            for (CellEstimator est : {CellEstimator::paper, CellEstimator::independent}) {
+              SourceRow row;
+              row.label = sources[si].label;
+              row.generator = sources[si].generator;
+              row.estimator = to_string(est);
+              row.fields = static_cast<long>(fields.size());
+              ao.cells.cells = est;
+              try {
+                row.analysis = analyse_pressure_cells(fields, ao);
+              } catch (const std::exception& e) {
+                row.error = e.what();
+              }
+              std::fprintf(stderr, "h1: L = %g, R*_max = %g, %s, %s cells, set %d: %s\n", L, rm, row.label.c_str(),
+                           row.estimator.c_str(), rep + 1,
+                           row.error.empty() ? (format_estimate(row.analysis.n_delta) + ", " +
+                                                format_estimate(row.analysis.sigma_r)).c_str()
+                                             : row.error.c_str());
+              rows.push_back(std::move(row));
+            }
+          }
         for (const auto& r : rows) {
           if (!r.error.empty()) throw NumericalError("source " + r.label + " failed: " + r.error);
           const auto& a = r.analysis;
@@ -279,9 +301,12 @@ int main(int argc, char** argv) {
                                            ", R*_max = " + format_number(rmq));
 
     report.paragraph("Walls: " + std::to_string(nwalls) + " saturated RSA walls per size; " + std::to_string(nreal) +
-                     " fields per wall and source; " + std::to_string(nboot) +
-                     " bootstrap resamples over the pooled fields; α = " + format_number(alpha) +
-                     ". Exponent CIs are 95 % percentile intervals. Data: exponents.csv, radii.csv.");
+                     " sets of one field per wall and source, each analysed on its own (like is compared with like); " +
+                     std::to_string(nboot) + " realisations of the interval model per interval; α = " + format_number(alpha) +
+                     ". Exponent CIs: the calibrated parametric bootstrap on the same positions (src/cell_statistics.h; "
+                     "coverage measured in tests/test_interval_coverage.cc). The fit uses the radii with <n> >= 5. "
+                     "H1's question is the estimator against the CLT itself, so its reference stays -2 and -1. "
+                     "Data: exponents.csv, radii.csv.");
     report.table(md.str());
     report.write(out);
     std::fprintf(stderr, "h1: wrote %s/report.md\n", out.c_str());

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "models/null_ensembles.h"
 #include "models/source_comparison.h"
 #include "src/atomic_file.h"
 #include "src/correlation.h"
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
   CLI::App app{"H2: the paper's figures (1, 5-8) and the anomaly's verdicts from DEM wall fields"};
   std::string out = "out/h2_dem_anomaly", cache, from;
   std::uint64_t seed = 1;
-  int threads = 2, bootstrap = 1000;
+  int threads = 2, bootstrap = 200, ensemble = 99;
   bool scale = false;
   long particles = 0, large = -1;
   app.add_option("--out", out, "output directory")->capture_default_str();
@@ -92,7 +93,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "DEM and bootstrap seed")->capture_default_str();
   app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--particles", particles, "N of the main packing (default 8000; 20000 with --scale)");
-  app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();
+  app.add_option("--bootstrap", bootstrap, "interval-model realisations of the exponent intervals (>= 100)")
+      ->capture_default_str();
+  app.add_option("--ensemble", ensemble, "realisations per null model (shuffle, fixed-sum, iid, grf)")->capture_default_str();
   app.add_option("--large", large, "N of the second packing (default 20000; 50000 with --scale; 0: none)");
   app.add_flag("--scale", scale, "bigger run: N = 20000 and 50000");
   CLI11_PARSE(app, argc, argv);
@@ -116,7 +119,7 @@ int main(int argc, char** argv) {
     report.parameters() = {{"seed", seed},           {"threads", threads},   {"particles", particles},
                            {"large_particles", large},
                            {"volume_fraction", 0.68}, {"law", o.law.law},     {"relax", o.relax},
-                           {"bootstrap", bootstrap},  {"packing", main_packing.dir},
+                           {"bootstrap", bootstrap}, {"ensemble", ensemble},  {"packing", main_packing.dir},
                            {"packing_reused", main_packing.reused}, {"wall_length_rmax", length},
                            {"from", from}};
 
@@ -157,6 +160,9 @@ int main(int argc, char** argv) {
     AnalysisOptions a;
     a.bootstrap = bootstrap;
     a.seed = seed;
+    a.interval_model = interval_model_factory();
+    a.nulls = parse_null_list("shuffle,fixed-sum,iid,grf");
+    a.ensemble = ensemble;
     const double allowed = largest_allowed_r_max(walls);
     std::vector<double> r_list;
     for (double r : {4.0, 6.0, 8.0})
@@ -269,14 +275,33 @@ int main(int argc, char** argv) {
       jscan.push_back({{"particles", n_part}, {"estimator", r.estimator}, {"r_max_cells", r.r_max_cells}, {"r_max_over_l", r.r_max_over_l()},
                        {"error", r.error}, {"n_delta", {r.analysis.n_delta.value, r.analysis.n_delta.ci_low, r.analysis.n_delta.ci_high}},
                        {"sigma_r", {r.analysis.sigma_r.value, r.analysis.sigma_r.ci_low, r.analysis.sigma_r.ci_high}}});
-      if (r.estimator != "paper" || !r.error.empty()) continue;
-      char q[200];
-      std::snprintf(q, sizeof q, "N = %ld, paper estimator, R*_max = %g (R_max/L = %.3f): does the DEM's n(δ) exponent's 95 %% CI exclude -2?",
-                    n_part, r.r_max_cells, r.r_max_over_l());
-      report.verdict(q, excludes(r.analysis.n_delta, -2), "s = " + format_estimate(r.analysis.n_delta));
-      std::snprintf(q, sizeof q, "N = %ld, paper estimator, R*_max = %g (R_max/L = %.3f): does the DEM's σ exponent's 95 %% CI exclude -1?",
-                    n_part, r.r_max_cells, r.r_max_over_l());
-      report.verdict(q, excludes(r.analysis.sigma_r, -1), "t = " + format_estimate(r.analysis.sigma_r));
+      if (!r.error.empty()) continue;
+      for (const char* null : {"shuffle", "grf"}) {
+        const NullTest* t = find_null_test(r.analysis, null);
+        if (!t) continue;
+        char q[300];
+        std::snprintf(q, sizeof q,
+                      "N = %ld, %s cells, R*_max = %g (R_max/L = %.3f): does the DEM's n(δ) exponent differ from the "
+                      "%s null on the same positions (rank p < 0.05)?",
+                      n_part, r.estimator.c_str(), r.r_max_cells, r.r_max_over_l(), null);
+        report.verdict(q, t->n_delta.p_value < 0.05,
+                       "s = " + format_estimate(r.analysis.n_delta) + "; p = " + format_null_p(r.analysis, null, true) +
+                           ", " + std::to_string(t->realisations) + " realisations of " + std::to_string(r.analysis.walls) +
+                           " fields");
+        std::snprintf(q, sizeof q,
+                      "N = %ld, %s cells, R*_max = %g (R_max/L = %.3f): does the DEM's σ exponent differ from the "
+                      "%s null on the same positions (rank p < 0.05)?",
+                      n_part, r.estimator.c_str(), r.r_max_cells, r.r_max_over_l(), null);
+        report.verdict(q, t->sigma_r.p_value < 0.05,
+                       "t = " + format_estimate(r.analysis.sigma_r) + "; p = " + format_null_p(r.analysis, null, false) +
+                           ", " + std::to_string(t->realisations) + " realisations of " + std::to_string(r.analysis.walls) +
+                           " fields");
+      }
+      if (r.analysis.covered_fraction > kCoveredFractionFlag)
+        report.paragraph("Flag (N = " + std::to_string(n_part) + ", " + r.estimator + ", R*_max = " +
+                         format_estimate(ExponentEstimate{}).substr(0, 0) + std::to_string(r.r_max_cells).substr(0, 4) +
+                         "): a cell at R*_max holds " + std::to_string(100 * r.analysis.covered_fraction).substr(0, 4) +
+                         " % of a wall's contacts (finite population).");
     }
     report.results()["exponents"] = jscan;
     const SourceRow* dem_row = nullptr;
@@ -285,9 +310,16 @@ int main(int argc, char** argv) {
     for (const auto& r : cmp) {
       if (r.label == "measured" || !r.error.empty() || !dem_row || !dem_row->error.empty()) continue;
       const bool differs = !r.indistinguishable;
-      report.verdict("Do " + r.label + " forces on the same positions give exponents distinguishable from the DEM's (CIs not overlapping in s or t)?",
+      report.verdict("Do " + r.label + " forces on the same positions give exponents distinguishable from the DEM's "
+                     "(rank p < 0.05 in s or t among " + std::to_string(r.test.realisations) + " realisations of " +
+                     std::to_string(r.fields) + " fields)?",
                      differs, "DEM s = " + format_estimate(dem_row->analysis.n_delta) + ", t = " + format_estimate(dem_row->analysis.sigma_r) +
-                                  "; " + r.label + " s = " + format_estimate(r.analysis.n_delta) + ", t = " + format_estimate(r.analysis.sigma_r));
+                                  "; " + r.label + " s = " + std::to_string(r.test.n_delta.mean).substr(0, 6) + " ± " +
+                                  std::to_string(r.test.n_delta.sd).substr(0, 5) + " (p = " +
+                                  std::to_string(r.test.n_delta.p_value).substr(0, 5) + "), t = " +
+                                  std::to_string(r.test.sigma_r.mean).substr(0, 6) + " ± " +
+                                  std::to_string(r.test.sigma_r.sd).substr(0, 5) + " (p = " +
+                                  std::to_string(r.test.sigma_r.p_value).substr(0, 5) + ")");
     }
     report.results()["dem"] = main_packing.dem_summary;
     report.write(out);

@@ -6,11 +6,14 @@
 //      [0.5, 1], ν = 0.68, LSD (k = 1e5, e = 0.5 for the smallest pair), growth protocol, FIRE to
 //      Ekin/Epot <= 1e-7 — or the walls of an existing `granforce dem` directory (--from DIR).
 //      Its six wall fields are written to OUT/dem/wall-*.csv and reused when the parameters match.
-//   2. Every source of models/source_comparison.h standard_sources() on those six walls,
-//      `--realisations` fields per wall: iid uniform and q-model, shuffle, fixed-sum, GRF matched
-//      to each wall's C(r) with its empirical marginal, exponential GRF (l = 2, 6), hyperuniform
-//      GRF, lattice q-model, exchange model.
-//   3. Each source × {paper, independent} cells through analyse_pressure_cells on one R* grid.
+//   2. Every source of models/source_comparison.h standard_sources() on those six walls as an
+//      ensemble of `--realisations` realisations, each one field per wall (the measured set's size):
+//      iid uniform and q-model, shuffle, fixed-sum, GRF matched to each wall's C(r) with its
+//      empirical marginal, exponential GRF (l = 2, 6), the k²-spectrum GRF, lattice q-model,
+//      exchange model.
+//   3. The DEM walls × {paper, independent} cells through analyse_pressure_cells (calibrated
+//      interval), every source's realisations through the same estimator and grid, and the DEM's
+//      exponents ranked among them (two-sided rank p-values).
 // Output: table.csv, table.md, exponents.png, summary.json, report.md (verdicts from the data).
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -19,8 +22,11 @@
 
 #include "dem/make_packing.h"
 #include "dem/output.h"
+#include "models/null_ensembles.h"
 #include "models/source_comparison.h"
+#include "src/analysis_json.h"
 #include "src/atomic_file.h"
+#include "src/exponent_scan.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/figures.h"
@@ -89,19 +95,20 @@ int main(int argc, char** argv) {
   app.add_option("--volume-fraction", dopt.volume_fraction, "DEM: ν")->capture_default_str();
   app.add_option("--seed", dopt.seed, "seed of the DEM, the surrogates and the bootstrap")->capture_default_str();
   app.add_option("--threads", dopt.threads, "DEM threads")->capture_default_str();
-  app.add_option("--realisations", copt.realisations, "surrogate fields per wall")->capture_default_str();
+  app.add_option("--realisations", copt.realisations, "realisations per source, each one field per wall (>= 39)")->capture_default_str();
   app.add_option("--r-min", copt.analysis.cells.r_min, "smallest R*")->capture_default_str();
   app.add_option("--r-max", copt.analysis.cells.r_max, "largest R* (fixes the centres)")->capture_default_str();
   app.add_option("--r-step", copt.analysis.cells.r_step, "R* step")->capture_default_str();
-  app.add_option("--bootstrap", copt.analysis.bootstrap, "bootstrap resamples")->capture_default_str();
-  app.add_option("--scale", scale, "1: defaults; 2: N = 20000, 8 realisations")->capture_default_str();
+  app.add_option("--bootstrap", copt.analysis.bootstrap, "interval-model realisations of the DEM's interval")->capture_default_str();
+  app.add_option("--scale", scale, "1: defaults; 2: N = 20000, 99 realisations")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     if (scale >= 2) {
       dopt.particles = std::max(dopt.particles, 20000L);
-      copt.realisations = std::max(copt.realisations, 8);
+      copt.realisations = std::max(copt.realisations, 99);
     }
     copt.seed = copt.analysis.seed = dopt.seed;
+    copt.analysis.interval_model = interval_model_factory();
     ensure_directory(out);
     const auto files = dem_walls(from, out, dopt);
     const auto walls = read_field_csvs(files);
@@ -113,20 +120,27 @@ int main(int argc, char** argv) {
     write_atomically((fs::path(out) / "table.md").string(), [&](std::ostream& o) { o << md; });
     // Figure data: one line per row, x = row index within its estimator.
     write_atomically((fs::path(out) / "exponents.dat").string(), [&](std::ostream& o) {
-      o << "# index estimator n_delta low high sigma_r low high label\n";
+      o << "# index estimator n_delta low high sigma_r low high label (measured: 95 % CI; sources: mean ± 2 sd)\n";
       int i[2] = {0, 0};
       for (const auto& r : rows) {
         const int e = r.estimator == "paper" ? 0 : 1;
-        const auto& a = r.analysis;
         if (!r.error.empty()) {  // a failed source keeps its tick but draws no point
           o << i[e]++ << ' ' << e << " NaN NaN NaN NaN NaN NaN \"" << r.label << "\"\n";
           continue;
         }
-        o << i[e]++ << ' ' << e << ' ' << a.n_delta.value << ' ' << a.n_delta.ci_low << ' ' << a.n_delta.ci_high << ' '
-          << a.sigma_r.value << ' ' << a.sigma_r.ci_low << ' ' << a.sigma_r.ci_high << " \"" << r.label << "\"\n";
+        if (r.generator == "measured") {
+          const auto& a = r.analysis;
+          o << i[e]++ << ' ' << e << ' ' << a.n_delta.value << ' ' << a.n_delta.ci_low << ' ' << a.n_delta.ci_high << ' '
+            << a.sigma_r.value << ' ' << a.sigma_r.ci_low << ' ' << a.sigma_r.ci_high << " \"" << r.label << "\"\n";
+          continue;
+        }
+        const auto& t = r.test;
+        o << i[e]++ << ' ' << e << ' ' << t.n_delta.mean << ' ' << t.n_delta.mean - 2 * t.n_delta.sd << ' '
+          << t.n_delta.mean + 2 * t.n_delta.sd << ' ' << t.sigma_r.mean << ' ' << t.sigma_r.mean - 2 * t.sigma_r.sd
+          << ' ' << t.sigma_r.mean + 2 * t.sigma_r.sd << " \"" << r.label << "\"\n";
       }
     });
-    render_figure(out, "exponents", R"(set multiplot layout 1,2 title 'Exponents on the DEM walls: every source, both estimators (95 % CI)'
+    render_figure(out, "exponents", R"(set multiplot layout 1,2 title 'Exponents on the DEM walls (95 % CI) and every source ensemble on the same positions (mean ± 2 sd)'
 set xtics rotate by 45 right font ',8'
 set xrange [-0.5:*]
 set grid y
@@ -149,9 +163,9 @@ unset multiplot)", 1400, 600);
     Json table = Json::array();
     for (const auto& r : rows)
       table.push_back({{"source", r.label}, {"estimator", r.estimator}, {"fields", r.fields},
-                       {"n_delta", {r.analysis.n_delta.value, r.analysis.n_delta.ci_low, r.analysis.n_delta.ci_high}},
-                       {"sigma_r", {r.analysis.sigma_r.value, r.analysis.sigma_r.ci_low, r.analysis.sigma_r.ci_high}},
-                       {"indistinguishable", r.indistinguishable}, {"error", r.error}});
+                       {"realisations", r.generator == "measured" ? 1 : r.test.realisations},
+                       {"measured", analysis_results_json(r.analysis, copt.analysis)["n_delta_exponent"]},
+                       {"test", to_json(r.test)}, {"indistinguishable", r.indistinguishable}, {"error", r.error}});
     rep.results()["table"] = table;
     auto find = [&](const std::string& label, const std::string& est) -> const SourceRow* {
       for (const auto& r : rows)
@@ -160,36 +174,44 @@ unset multiplot)", 1400, 600);
     };
     for (const std::string est : {"paper", "independent"}) {
       const SourceRow* dem = find("measured", est);
-      const SourceRow* shuf = find("shuffle", est);
       if (!dem) continue;
-      const auto& nd = dem->analysis.n_delta;
-      const auto& sr = dem->analysis.sigma_r;
-      rep.verdict("Does the DEM's n(δ) exponent (" + est + " cells) exclude the CLT's -2?",
-                  nd.ci_high < -2 || nd.ci_low > -2,
-                  "s = " + fmt(nd.value) + " [" + fmt(nd.ci_low) + ", " + fmt(nd.ci_high) + "]");
-      rep.verdict("Does the DEM's σ_P(R) exponent (" + est + " cells) exclude the CLT's -1?",
-                  sr.ci_high < -1 || sr.ci_low > -1,
-                  "t = " + fmt(sr.value) + " [" + fmt(sr.ci_low) + ", " + fmt(sr.ci_high) + "]");
-      if (shuf) {
-        const auto& ss = shuf->analysis.sigma_r;
-        rep.verdict("Does the DEM's σ exponent CI (" + est + ") exclude that of its own forces shuffled on the same walls?",
-                    sr.ci_high < ss.ci_low || ss.ci_high < sr.ci_low,
-                    "DEM " + fmt(sr.value) + " [" + fmt(sr.ci_low) + ", " + fmt(sr.ci_high) + "], shuffle " +
-                        fmt(ss.value) + " [" + fmt(ss.ci_low) + ", " + fmt(ss.ci_high) + "]");
+      const auto& a = dem->analysis;
+      rep.paragraph("DEM, " + est + " cells: s = " + format_estimate(a.n_delta) + ", t = " + format_estimate(a.sigma_r) +
+                    " (" + std::to_string(a.walls) + " walls, " + std::to_string(a.cells_used) + " cells, fit from R* = " +
+                    fmt(a.fit_start_r_star) + "; a cell at R*_max holds " + fmt(100 * a.covered_fraction) +
+                    " % of a wall).");
+      for (const std::string null : {"shuffle", "fixed-sum (q-model)", "uniform iid"}) {
+        const SourceRow* n = find(null, est);
+        if (!n) continue;
+        const auto& t = n->test;
+        rep.verdict("Does the DEM's n(δ) exponent (" + est + " cells) differ from the " + null +
+                        " ensemble on the same positions (rank p < 0.05)?",
+                    t.n_delta.p_value < 0.05,
+                    "DEM s = " + fmt(a.n_delta.value) + "; " + null + " " + fmt(t.n_delta.mean) + " ± " +
+                        fmt(t.n_delta.sd) + " over " + std::to_string(t.realisations) + " realisations of " +
+                        std::to_string(n->fields) + " fields; p = " + fmt(t.n_delta.p_value));
+        rep.verdict("Does the DEM's σ_P(R) exponent (" + est + " cells) differ from the " + null +
+                        " ensemble on the same positions (rank p < 0.05)?",
+                    t.sigma_r.p_value < 0.05,
+                    "DEM t = " + fmt(a.sigma_r.value) + "; " + null + " " + fmt(t.sigma_r.mean) + " ± " +
+                        fmt(t.sigma_r.sd) + " over " + std::to_string(t.realisations) + " realisations of " +
+                        std::to_string(n->fields) + " fields; p = " + fmt(t.sigma_r.p_value));
       }
       std::string like;
       for (const auto& r : rows)
         if (r.estimator == est && r.label != "measured" && r.indistinguishable) like += (like.empty() ? "" : ", ") + r.label;
-      rep.verdict("Is any surrogate indistinguishable from the DEM (" + est + " cells, both exponents' CIs overlap)?",
+      rep.verdict("Is any surrogate indistinguishable from the DEM (" + est + " cells: both rank p-values >= 0.05)?",
                   !like.empty(), like.empty() ? "none" : like);
     }
     rep.paragraph("Walls: the six walls of one DEM packing (" + std::to_string(walls.size()) +
-                  " fields); every surrogate uses exactly their contact positions and radii, " +
-                  std::to_string(copt.realisations) + " realisations per wall. Intervals: 95 % percentile "
-                  "bootstrap over walls/fields. Grid R* = " + fmt(copt.analysis.cells.r_min) + " … " +
-                  fmt(copt.analysis.cells.r_max) + ", α = 0.");
+                  " fields); every surrogate uses exactly their contact positions and radii, as " +
+                  std::to_string(copt.realisations) + " realisations of one field per wall, each analysed like the "
+                  "DEM walls (same estimator, grid and fit range). The DEM's intervals are the calibrated parametric "
+                  "bootstrap (src/cell_statistics.h). Grid R* = " + fmt(copt.analysis.cells.r_min) + " … " +
+                  fmt(copt.analysis.cells.r_max) + ", α = 0. The CLT's -2 and -1 are lines in the figure, not the "
+                  "reference of a verdict.");
     rep.table(md);
-    rep.figure("exponents.png", "n(δ) and σ_P(R) exponents of every source, both estimators, 95 % CIs");
+    rep.figure("exponents.png", "n(δ) and σ_P(R) exponents: the DEM with its 95 % CI, every source ensemble as mean ± 2 sd, both estimators");
     rep.write(out);
     std::printf("%s", md.c_str());
   } catch (const InputError& e) {

@@ -5,13 +5,13 @@
 // --scale), or the packings given by --from DIR... (directories with wall-*.csv and summary.json,
 // e.g. from `granforce dem` or `granforce import lammps`). Packings are cached in CACHE/dem-*/
 // (--cache, default OUT) and reused when their options match. On each packing's six walls the
-// exponents s (<n> ∝ (δ_0/μ_P)^s) and t (σ_P/μ_P ∝ R*^t) are measured, with 95 % bootstrap
-// intervals over walls, at R_max/L in {0.10, 0.15, 0.20, 0.25, 0.30} and at the fixed R*_max = 3,
-// with both estimators; the same walls with their forces shuffled (one shuffle per wall, seeded)
-// are the null that shares every geometric effect but no correlation.
-// Verdicts: at the largest N and the smallest R_max/L, does the DEM's s still exclude -2? Does s
-// move towards -2 from the smallest to the largest N at fixed R_max/L (intervals apart)? Does the
-// shuffle null show an anomaly at the same R_max/L (an estimator/finite-wall effect)?
+// exponents s (<n> ∝ (δ_0/μ_P)^s) and t (σ_P/μ_P ∝ R*^t) are measured, with calibrated 95 %
+// intervals (src/cell_statistics.h), at R_max/L in {0.10, 0.15, 0.20, 0.25, 0.30} and at the fixed
+// R*_max = 3, with both estimators; an ensemble of shuffles of the same walls (--ensemble, one
+// field per wall each) is the null that shares every geometric effect but no correlation.
+// Verdicts: at the largest N, does the DEM's s or t differ from its shuffle null (rank p < 0.05)?
+// Does the shuffle null itself bend s from -2 (the estimator's finite-wall effect)? Does s move
+// towards -2 from the smallest to the largest N at fixed R_max/L (intervals apart)?
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
@@ -19,6 +19,7 @@
 #include "models/generator_table.h"
 #include "src/atomic_file.h"
 #include "src/errors.h"
+#include "models/null_ensembles.h"
 #include "src/exponent_scan.h"
 #include "src/figures.h"
 #include "src/rng.h"
@@ -31,16 +32,6 @@ namespace {
 
 void write_text(const std::string& path, const std::string& text) {
   write_atomically(path, [&](std::ostream& o) { o << text; });
-}
-
-std::vector<WallForceField> shuffled(const std::vector<WallForceField>& walls, std::uint64_t seed) {
-  std::vector<WallForceField> out;
-  const auto gen = make_generator("shuffle", GeneratorOptions{});
-  for (size_t w = 0; w < walls.size(); ++w) {
-    Rng rng = make_stream(seed, 1000 + w);
-    out.push_back(gen->sample(walls[w], rng));
-  }
-  return out;
 }
 
 const ExponentScanRow* find(const std::vector<ExponentScanRow>& rows, const std::string& label, const std::string& est,
@@ -59,7 +50,7 @@ int main(int argc, char** argv) {
   CLI::App app{"H4: the exponents against R_max/L and against N (is the anomaly a finite-size effect?)"};
   std::string out = "out/h4_finite_size", cache;
   std::uint64_t seed = 1;
-  int threads = 2, bootstrap = 1000;
+  int threads = 2, bootstrap = 200, ensemble = 99;
   bool scale = false;
   std::vector<long> sizes;
   std::vector<std::string> from;
@@ -69,7 +60,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--sizes", sizes, "particle numbers (default 2000 8000 20000; --scale adds 100000)");
   app.add_option("--from", from, "packing directories (wall-*.csv, summary.json) instead of DEM runs")->check(CLI::ExistingDirectory);
-  app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();
+  app.add_option("--bootstrap", bootstrap, "interval-model realisations of the exponent intervals (>= 100)")
+      ->capture_default_str();
+  app.add_option("--ensemble", ensemble, "realisations of the shuffle null per row")->capture_default_str();
   app.add_flag("--scale", scale, "bigger run: N up to 100000");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -103,6 +96,9 @@ int main(int argc, char** argv) {
     AnalysisOptions a;
     a.bootstrap = bootstrap;
     a.seed = seed;
+    a.interval_model = interval_model_factory();
+    a.nulls = parse_null_list("shuffle");
+    a.ensemble = ensemble;
     const std::vector<double> fractions = {0.10, 0.15, 0.20, 0.25, 0.30};
     std::vector<ExponentScanRow> rows;
     Json jp = Json::array();
@@ -114,11 +110,9 @@ int main(int argc, char** argv) {
         if (r >= 2 && r != 3.0) r_list.push_back(r);
       }
       std::sort(r_list.begin(), r_list.end());
-      for (const auto& lbl : {std::string("DEM"), std::string("shuffle")}) {
-        const auto w = lbl == "DEM" ? p.walls : shuffled(p.walls, seed);
-        auto r = exponent_scan(w, lbl + " " + p.label, r_list, {CellEstimator::paper, CellEstimator::independent}, a);
-        rows.insert(rows.end(), r.begin(), r.end());
-      }
+      // The shuffle null is an ensemble on the same walls inside each row (AnalysisOptions::nulls).
+      auto r = exponent_scan(p.walls, "DEM " + p.label, r_list, {CellEstimator::paper, CellEstimator::independent}, a);
+      rows.insert(rows.end(), r.begin(), r.end());
       jp.push_back({{"label", p.label}, {"particles", p.n}, {"dir", p.dir}, {"wall_length_rmax", length}});
     }
     report.parameters() = {{"seed", seed}, {"threads", threads}, {"bootstrap", bootstrap}, {"sizes", sizes},
@@ -132,7 +126,7 @@ int main(int argc, char** argv) {
     std::string plot_t = ps + "set ylabel 't  (σ_P/μ_P ∝ R^t)'\nplot -1 with lines dt 2 lc 'black' title 'CLT'";
     int idx = 0;
     for (const auto& p : packings)
-      for (const auto& lbl : {std::string("DEM"), std::string("shuffle")}) {
+      for (const auto& lbl : {std::string("DEM")}) {
         std::vector<ExponentScanRow> sel;
         for (const auto& r : rows)
           if (r.label == lbl + " " + p.label && r.estimator == "paper" && r.error.empty()) sel.push_back(r);
@@ -144,49 +138,62 @@ int main(int argc, char** argv) {
     write_text(out + "/fig_blocks.csv", blocks);
     render_figure(out, "s_vs_rmax_over_l", plot_s + "\n", 900, 500);
     render_figure(out, "t_vs_rmax_over_l", plot_t + "\n", 900, 500);
-    report.figure("s_vs_rmax_over_l.png", "n(δ) exponent s against R_max/L per N, DEM and shuffled forces (paper estimator, 95 % CIs)");
+    report.figure("s_vs_rmax_over_l.png", "n(δ) exponent s against R_max/L per N (paper estimator, calibrated 95 % CIs)");
     report.figure("t_vs_rmax_over_l.png", "σ exponent t against R_max/L per N (paper estimator, 95 % CIs)");
     report.table(exponent_scan_markdown(rows));
 
     // Verdicts.
     const auto& big = packings.back();
     const auto& small = packings.front();
+    auto null_text = [](const ExponentScanRow& r) {
+      const NullTest* t = find_null_test(r.analysis, "shuffle");
+      return "s = " + format_estimate(r.analysis.n_delta) + ", shuffle " + format_null_p(r.analysis, "shuffle", true) +
+             "; t = " + format_estimate(r.analysis.sigma_r) + ", shuffle " + format_null_p(r.analysis, "shuffle", false) +
+             (t ? "; " + std::to_string(t->realisations) + " realisations of " + std::to_string(r.analysis.walls) +
+                      " fields; a cell at R*_max holds " + std::to_string(100 * r.analysis.covered_fraction).substr(0, 4) +
+                      " % of a wall"
+                : std::string());
+    };
     for (const std::string est : {"paper", "independent"}) {
-      const auto* r = find(rows, "DEM " + big.label, est, 0.0);
-      if (r)
-        report.verdict(est + " estimator, largest N (" + big.label + ") and smallest R_max/L (" + std::to_string(r->r_max_over_l()).substr(0, 5) +
-                           "): does the DEM's s still exclude -2?",
-                       excludes(r->analysis.n_delta, -2), "s = " + format_estimate(r->analysis.n_delta));
-      const auto* rs = find(rows, "shuffle " + big.label, est, r ? r->r_max_over_l() : 0.0);
-      if (rs)
-        report.verdict(est + " estimator, same walls with shuffled forces: does s exclude -2 (an estimator/finite-wall anomaly)?",
-                       excludes(rs->analysis.n_delta, -2), "shuffle s = " + format_estimate(rs->analysis.n_delta));
-      if (packings.size() >= 2)
-        for (double f : {0.25}) {
-          const auto* a0 = find(rows, "DEM " + small.label, est, f);
-          const auto* a1 = find(rows, "DEM " + big.label, est, f);
-          if (!a0 || !a1) continue;
+      for (double f : {0.0, 0.25}) {
+        const auto* r = find(rows, "DEM " + big.label, est, f);
+        const NullTest* t = r ? find_null_test(r->analysis, "shuffle") : nullptr;
+        if (!r || !t) continue;
+        const std::string where = est + " estimator, largest N (" + big.label + "), R_max/L = " +
+                                  std::to_string(r->r_max_over_l()).substr(0, 5);
+        report.verdict(where + ": does the DEM's s differ from its shuffle null on the same walls (rank p < 0.05)?",
+                       t->n_delta.p_value < 0.05, null_text(*r));
+        report.verdict(where + ": does the DEM's t differ from its shuffle null on the same walls (rank p < 0.05)?",
+                       t->sigma_r.p_value < 0.05, null_text(*r));
+        // The estimator's own finite-wall bend: the shuffle null's mean against the CLT, in null sd.
+        const double z = (t->n_delta.mean + 2) / t->n_delta.sd;
+        report.verdict(where + ": does the shuffle null itself bend s away from the CLT's -2 (|mean + 2| > 2 sd)?",
+                       std::abs(z) > 2,
+                       "shuffle null s = " + std::to_string(t->n_delta.mean).substr(0, 6) + " ± " +
+                           std::to_string(t->n_delta.sd).substr(0, 5) + " (" + std::to_string(z).substr(0, 5) + " sd)");
+      }
+      if (packings.size() >= 2) {
+        const auto* a0 = find(rows, "DEM " + small.label, est, 0.25);
+        const auto* a1 = find(rows, "DEM " + big.label, est, 0.25);
+        if (a0 && a1) {
           const bool closer = std::abs(a1->analysis.n_delta.value + 2) < std::abs(a0->analysis.n_delta.value + 2);
-          const bool apart = a1->analysis.n_delta.ci_low > a0->analysis.n_delta.ci_high || a0->analysis.n_delta.ci_low > a1->analysis.n_delta.ci_high;
-          report.verdict(est + " estimator, R_max/L ≈ 0.25: does s move towards -2 from " + small.label + " to " + big.label + " (intervals apart)?",
-                         closer && apart, small.label + ": s = " + format_estimate(a0->analysis.n_delta) + " at R_max/L = " +
-                                              std::to_string(a0->r_max_over_l()).substr(0, 5) + "; " + big.label + ": s = " +
-                                              format_estimate(a1->analysis.n_delta) + " at R_max/L = " + std::to_string(a1->r_max_over_l()).substr(0, 5));
+          const bool apart = a1->analysis.n_delta.ci_low > a0->analysis.n_delta.ci_high ||
+                             a0->analysis.n_delta.ci_low > a1->analysis.n_delta.ci_high;
+          report.verdict(est + " estimator, R_max/L ≈ 0.25: does s move towards -2 from " + small.label + " to " + big.label +
+                             " (intervals apart)?",
+                         closer && apart, small.label + ": " + null_text(*a0) + "; " + big.label + ": " + null_text(*a1));
         }
+      }
     }
-    // Overall: a finite-size effect shows as the shuffle null sharing the anomaly at the same R_max/L,
-    // or as the DEM's s approaching -2 with N; the anomaly is physics if neither holds and it persists.
+    // Overall: the finite wall accounts for the DEM's anomaly when its shuffle null (same walls,
+    // same estimator) is not distinguishable from it.
     {
       const auto* d = find(rows, "DEM " + big.label, "paper", 0.25);
-      const auto* n = find(rows, "shuffle " + big.label, "paper", 0.25);
-      if (d && n) {
-        report.verdict("Paper estimator, largest N, R_max/L ≈ 0.25: do shuffled forces on the same walls show an anomaly too (s excludes -2)?",
-                       excludes(n->analysis.n_delta, -2), "shuffle s = " + format_estimate(n->analysis.n_delta));
-        report.verdict("Paper estimator, largest N, R_max/L ≈ 0.25: does the finite wall account for the DEM's whole anomaly (the "
-                       "shuffled null's interval contains the DEM's s)?",
-                       !excludes(n->analysis.n_delta, d->analysis.n_delta.value),
-                       "DEM s = " + format_estimate(d->analysis.n_delta) + ", shuffle s = " + format_estimate(n->analysis.n_delta));
-      }
+      const NullTest* t = d ? find_null_test(d->analysis, "shuffle") : nullptr;
+      if (d && t)
+        report.verdict("Paper estimator, largest N, R_max/L ≈ 0.25: does the finite wall account for the DEM's whole "
+                       "anomaly (shuffle null p >= 0.05 for both s and t)?",
+                       t->n_delta.p_value >= 0.05 && t->sigma_r.p_value >= 0.05, null_text(*d));
     }
     report.write(out);
     std::fprintf(stderr, "h4: wrote %s/report.md\n", out.c_str());

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <ostream>
 
+#include "models/null_ensembles.h"
+#include "src/analysis_json.h"
 #include "src/atomic_file.h"
 #include "src/cell_statistics.h"
 #include "src/cli/commands.h"
@@ -20,7 +22,10 @@ struct AnalyzeArgs {
   std::vector<std::string> files;
   double r_min = 1, r_max = 10, r_step = 0.25, alpha = 0;
   std::string cells = "paper";
-  int bootstrap = 1000;
+  int bootstrap = 200;
+  double n_min = 5;
+  std::string nulls;
+  int ensemble = 99;
   std::uint64_t seed = 1;
   double corr_bin = 0.5, corr_max = 20;
   std::string json, out = "analysis";
@@ -34,6 +39,27 @@ std::string num(double v) {
   return b;
 }
 
+// "-1.873 [-1.950, -1.796]", or "-1.873 (no interval: why)".
+std::string interval_text(const ExponentEstimate& e) {
+  char b[96];
+  if (e.has_interval) {
+    std::snprintf(b, sizeof b, "%.4f [%.4f, %.4f]", e.value, e.ci_low, e.ci_high);
+    return b;
+  }
+  std::snprintf(b, sizeof b, "%.4f", e.value);
+  return std::string(b) + " (no interval: " + e.no_interval + ")";
+}
+
+// A figure title: "s = -1.873, 95% CI [-1.95, -1.80]" (gnuplot-safe: no quotes).
+std::string title(const std::string& what, const ExponentEstimate& e) {
+  char b[128];
+  if (e.has_interval)
+    std::snprintf(b, sizeof b, " = %.3f   95%% CI [%.3f, %.3f]", e.value, e.ci_low, e.ci_high);
+  else
+    std::snprintf(b, sizeof b, " = %.3f   (no interval)", e.value);
+  return what + b;
+}
+
 void run(const AnalyzeArgs& a) {
   if (a.threads > 0) omp_set_num_threads(a.threads);
   ensure_directory(a.out);
@@ -45,7 +71,11 @@ void run(const AnalyzeArgs& a) {
   opt.cells.cells = parse_cell_estimator(a.cells);
   opt.alpha = a.alpha;
   opt.bootstrap = a.bootstrap;
+  opt.n_min = a.n_min;
   opt.seed = a.seed;
+  opt.interval_model = interval_model_factory();
+  if (!a.nulls.empty()) opt.nulls = parse_null_list(a.nulls);
+  opt.ensemble = a.ensemble;
   std::fprintf(stderr, "analyze: %zu wall(s), estimator %s, R* %g..%g step %g, alpha %g\n", walls.size(),
                a.cells.c_str(), a.r_min, a.r_max, a.r_step, a.alpha);
   const CellAnalysis res = analyse_pressure_cells(walls, opt);
@@ -61,12 +91,13 @@ void run(const AnalyzeArgs& a) {
   write_atomically(cells_csv, [&](std::ostream& o) {
     o << "# estimator = " << a.cells << "\n# alpha = " << num(a.alpha) << "\n# seed = " << a.seed << "\n";
     o << "r_star,cells,mean_n,var_n,mu_p,sigma_p,delta_alpha,delta_rel,sigma_rel,clt_sigma_rel,clt_delta_rel,"
-         "compound_sigma_p\n";
+         "compound_sigma_p,fpc_sigma_rel,covered_fraction,in_fit\n";
     for (const auto& r : res.radii)
       o << num(r.r_star) << ',' << r.cells << ',' << num(r.mean_n) << ',' << num(r.var_n) << ',' << num(r.mu_p)
         << ',' << num(r.sigma_p) << ',' << num(r.delta_alpha) << ',' << num(r.delta_rel) << ','
         << num(r.sigma_rel) << ',' << num(r.clt_sigma_rel) << ',' << num(r.clt_delta_rel) << ','
-        << num(r.compound_sigma_p) << '\n';
+        << num(r.compound_sigma_p) << ',' << num(r.fpc_sigma_rel) << ',' << num(r.covered_fraction) << ','
+        << (r.mean_n >= res.n_min ? 1 : 0) << '\n';
   });
   write_atomically(corr_csv, [&](std::ostream& o) {
     o << "r_star,pairs,c,c_stderr,one_minus_c\n";
@@ -88,30 +119,10 @@ void run(const AnalyzeArgs& a) {
   }
   j["inputs"] = inputs;
   j["options"] = {{"r_min", a.r_min}, {"r_max", a.r_max}, {"r_step", a.r_step}, {"alpha", a.alpha},
-                  {"cells", a.cells}, {"bootstrap", a.bootstrap}, {"seed", a.seed},
-                  {"corr_bin", a.corr_bin}, {"corr_max", a.corr_max}};
-  auto expo = [&](const ExponentEstimate& e, double clt) {
-    return Json{{"value", e.value}, {"ci_low", e.ci_low}, {"ci_high", e.ci_high},
-                {"bootstrap_stderr", e.boot_stderr}, {"ci_level", opt.ci_level}, {"clt", clt},
-                {"least_squares", {{"stderr", e.lsq_stderr}, {"ci_low", e.lsq_ci_low}, {"ci_high", e.lsq_ci_high},
-                                   {"note", "Student t over the radius grid; nested cells make it too narrow"}}}};
-  };
-  j["n_delta_exponent"] = expo(res.n_delta, -2.0);
-  j["sigma_r_exponent"] = expo(res.sigma_r, -1.0);
-  j["interval"] = {{"method", "percentile bootstrap"}, {"fit", "power law, least squares in log space (src/power_law.h)"},
-                   {"resampling", res.resampling},
-                   {"units", res.resampling_units}, {"resamples", res.resamples}};
-  j["centres"] = res.centres;
-  j["contacts"] = res.contacts;
-  j["force_mean"] = res.force_mean;
-  j["force_sigma"] = res.force_sigma;
-  Json radii = Json::array();
-  for (const auto& r : res.radii)
-    radii.push_back({{"r_star", r.r_star}, {"cells", r.cells}, {"mean_n", r.mean_n}, {"var_n", r.var_n},
-                     {"mu_p", r.mu_p}, {"sigma_p", r.sigma_p}, {"delta_alpha", r.delta_alpha},
-                     {"delta_rel", r.delta_rel}, {"sigma_rel", r.sigma_rel}, {"clt_sigma_rel", r.clt_sigma_rel},
-                     {"clt_delta_rel", r.clt_delta_rel}, {"compound_sigma_p", r.compound_sigma_p}});
-  j["radii"] = radii;
+                  {"cells", a.cells}, {"n_min", a.n_min}, {"bootstrap", a.bootstrap}, {"null", a.nulls},
+                  {"ensemble", a.ensemble}, {"seed", a.seed}, {"corr_bin", a.corr_bin}, {"corr_max", a.corr_max}};
+  const Json results = analysis_results_json(res, opt);
+  j.update(results);
   Json cj = Json::array();
   for (const auto& c : corr)
     cj.push_back({{"r_star", c.r_star}, {"pairs", c.pairs}, {"c", std::isfinite(c.c) ? Json(c.c) : Json()},
@@ -128,18 +139,16 @@ set logscale xy
 set key top right
 set xlabel 'δ_α / μ_P'
 set ylabel '⟨n⟩'
-set title sprintf('⟨n⟩ ∝ δ_α^{%.3f}   95%% CI [%.3f, %.3f]   (CLT: -2)', )" +
-                             num(res.n_delta.value) + "," + num(res.n_delta.ci_low) + "," +
-                             num(res.n_delta.ci_high) + R"()
-plot 'cells.csv' skip 3 using 8:3 with points pt 7 title 'measured', \
+set title ')" + title("⟨n⟩ ∝ δ_α^{s}: s", res.n_delta) + R"( (CLT: -2)'
+plot 'cells.csv' skip 3 using 8:($15 > 0 ? $3 : 1/0) with points pt 7 title 'measured (fitted)', \
+     'cells.csv' skip 3 using 8:($15 > 0 ? 1/0 : $3) with points pt 6 title '⟨n⟩ < n_{min}', \
      'cells.csv' skip 3 using 11:3 with lines lw 2 title 'CLT, eq. (9)'
 set xlabel 'R^* = R / r_{max}'
 set ylabel 'σ_P / μ_P'
-set title sprintf('σ_P/μ_P ∝ R^{*%.3f}   95%% CI [%.3f, %.3f]   (CLT: -1)', )" +
-                             num(res.sigma_r.value) + "," + num(res.sigma_r.ci_low) + "," +
-                             num(res.sigma_r.ci_high) + R"()
+set title ')" + title("σ_P/μ_P ∝ R^{*t}: t", res.sigma_r) + R"( (CLT: -1)'
 plot 'cells.csv' skip 3 using 1:9 with points pt 7 title 'measured', \
      'cells.csv' skip 3 using 1:10 with lines lw 2 title 'CLT', \
+     'cells.csv' skip 3 using 1:13 with lines dt 3 lw 2 title 'CLT × finite population', \
      'cells.csv' skip 3 using 1:($12/$5) with lines dt 2 title 'compound iid'
 unset multiplot)";
     render_figure(a.out, "cells", body);
@@ -152,13 +161,18 @@ plot 'correlation.csv' skip 1 using 1:(abs($5)) with linespoints pt 7 title '|1 
      'correlation.csv' skip 1 using 1:4 with lines dt 2 title 'stderr of C')";
     render_figure(a.out, "correlation", cbody, 700, 500);
   }
-  std::printf("n_delta_exponent %.4f [%.4f, %.4f]  sigma_r_exponent %.4f [%.4f, %.4f]  (%s, %ld centres, "
-              "bootstrap over %ld %s)\n",
-              res.n_delta.value, res.n_delta.ci_low, res.n_delta.ci_high, res.sigma_r.value, res.sigma_r.ci_low,
-              res.sigma_r.ci_high, a.cells.c_str(), res.centres, res.resampling_units, res.resampling.c_str());
-  std::printf("least-squares intervals (same fit, points taken as independent): n_delta [%.4f, %.4f]  "
-              "sigma_r [%.4f, %.4f]\n",
-              res.n_delta.lsq_ci_low, res.n_delta.lsq_ci_high, res.sigma_r.lsq_ci_low, res.sigma_r.lsq_ci_high);
+  std::printf("n_delta_exponent %s  sigma_r_exponent %s  (%s cells: %ld used of %ld centres; fit from R* = %g, "
+              "<n> >= %g)\n",
+              interval_text(res.n_delta).c_str(), interval_text(res.sigma_r).c_str(), a.cells.c_str(), res.cells_used,
+              res.centres, res.fit_start_r_star, res.n_min);
+  if (!res.interval_method.empty())
+    std::printf("interval: %s (%d realisations)\n", res.interval_method.c_str(), res.interval_realisations);
+  for (const auto& t : res.null_tests)
+    std::printf("null %-9s (%d realisations): s p = %.3f (null %.3f ± %.3f), t p = %.3f (null %.3f ± %.3f)\n",
+                t.model.c_str(), t.realisations, t.n_delta.p_value, t.n_delta.mean, t.n_delta.sd, t.sigma_r.p_value,
+                t.sigma_r.mean, t.sigma_r.sd);
+  std::printf("a cell at R*_max holds %.1f %% of a wall's contacts\n", 100 * res.covered_fraction);
+  for (const auto& w : res.warnings) std::printf("warning: %s\n", w.c_str());
 }
 
 }  // namespace
@@ -176,9 +190,15 @@ void add_analyze_command(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--cells", args->cells, "estimator: paper (overlapping) or independent (non-overlapping)")
       ->capture_default_str();
-  c->add_option("--bootstrap", args->bootstrap, "bootstrap resamples for the exponent intervals")
+  c->add_option("--bootstrap", args->bootstrap,
+                "realisations of the interval model (parametric bootstrap on the same positions; >= 100, 0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--n-min", args->n_min, "fit the exponents over radii whose mean count <n> >= n-min")
       ->capture_default_str();
-  c->add_option("--seed", args->seed, "seed of the bootstrap and the independent-cell selection")
+  c->add_option("--null", args->nulls, "same-position null ensembles, comma-separated: shuffle,fixed-sum,iid,grf");
+  c->add_option("--ensemble", args->ensemble, "realisations per null model")->capture_default_str();
+  c->add_option("--seed", args->seed, "seed of the interval and null realisations and the independent-cell selection")
       ->capture_default_str();
   c->add_option("--corr-bin", args->corr_bin, "bin width of C(r), in r_max")->capture_default_str();
   c->add_option("--corr-max", args->corr_max, "largest r* of C(r)")->capture_default_str();

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "models/generator_table.h"
+#include "models/null_ensembles.h"
 #include "models/rsa_layout.h"
 #include "src/atomic_file.h"
 #include "src/cell_design.h"
@@ -29,7 +30,8 @@ struct DesignArgs {
   double tolerance = 0.05, confidence = 0.95;
   double r_min = 1, r_max = 10, r_step = 0.25;
   std::string cells = "paper";
-  int bootstrap = 1000;
+  int bootstrap = 200;
+  double n_min = 5, max_wall_fraction = 0.10;
   std::uint64_t seed = 1;
   std::string json, out = "design";
 };
@@ -85,7 +87,7 @@ Json answer_json(const DesignAnswer& d) {
   auto j = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };  // null = beyond the grid
   return Json{{"method", d.method}, {"n", j(d.n)}, {"n_low", j(d.n_low)}, {"n_high", j(d.n_high)},
               {"r_star", j(d.r_star)}, {"r_star_low", j(d.r_star_low)}, {"r_star_high", j(d.r_star_high)},
-              {"note", d.note}};
+              {"wall_fraction", j(d.wall_fraction)}, {"note", d.note}};
 }
 
 void run(const DesignArgs& a) {
@@ -103,7 +105,10 @@ void run(const DesignArgs& a) {
   opt.cells.r_step = a.r_step;
   opt.cells.cells = parse_cell_estimator(a.cells);
   opt.bootstrap = a.bootstrap;
+  opt.n_min = a.n_min;
+  opt.max_wall_fraction = a.max_wall_fraction;
   opt.seed = a.seed;
+  opt.interval_model = interval_model_factory();
   const CellDesign d = design_cell(walls, opt);
 
   const std::string csv = (fs::path(a.out) / "design.csv").string();
@@ -118,14 +123,18 @@ void run(const DesignArgs& a) {
                                                      {"realisations", a.realisations}};
   j["options"] = {{"tolerance", a.tolerance}, {"confidence", a.confidence}, {"r_min", a.r_min},
                   {"r_max", a.r_max}, {"r_step", a.r_step}, {"cells", a.cells}, {"bootstrap", a.bootstrap},
-                  {"seed", a.seed}};
+                  {"n_min", a.n_min}, {"max_wall_fraction", a.max_wall_fraction}, {"seed", a.seed}};
+  j["answer"] = d.answer;
   j["direct"] = answer_json(d.direct);
   j["power_law"] = answer_json(d.power_law);
-  j["power_law"]["exponent"] = {{"value", d.exponent}, {"ci_low", d.exponent_low}, {"ci_high", d.exponent_high}};
+  auto jn = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };
+  j["power_law"]["exponent"] = {{"value", jn(d.exponent)}, {"ci_low", jn(d.exponent_low)}, {"ci_high", jn(d.exponent_high)}};
   j["clt"] = answer_json(d.clt);
   j["force_cv"] = d.force_cv;
-  j["interval"] = {{"method", "percentile bootstrap, 95 %"}, {"resampling", d.resampling}, {"units", d.units},
-                   {"resamples", d.resamples}};
+  j["interval_method"] = d.interval_method.empty() ? Json() : Json(d.interval_method);
+  j["interval_realisations"] = d.realisations;
+  j["cells_used"] = d.cells_used;
+  j["warnings"] = d.warnings;
   write_json((fs::path(a.out) / "summary.json").string(), j);
   if (!a.json.empty()) write_json(a.json, j);
 
@@ -143,8 +152,10 @@ void run(const DesignArgs& a) {
     std::printf("  %-44s %10s %22s %10s %22s %s\n", x->method.c_str(), num(x->n).c_str(),
                 ("[" + num(x->n_low) + ", " + num(x->n_high) + "]").c_str(), num(x->r_star).c_str(),
                 ("[" + num(x->r_star_low) + ", " + num(x->r_star_high) + "]").c_str(), x->note.c_str());
-  std::printf("  measured exponent s = %.3f [%.3f, %.3f] (CLT: -2); intervals: bootstrap over %ld %s\n",
-              d.exponent, d.exponent_low, d.exponent_high, d.units, d.resampling.c_str());
+  std::printf("  measured exponent s = %.3f [%.3f, %.3f] (CLT: -2); %ld cells; answer: %s\n", d.exponent,
+              d.exponent_low, d.exponent_high, d.cells_used, d.answer.c_str());
+  if (!d.interval_method.empty()) std::printf("  intervals: %s (%d realisations)\n", d.interval_method.c_str(), d.realisations);
+  for (const auto& w : d.warnings) std::printf("  warning: %s\n", w.c_str());
 }
 
 }  // namespace
@@ -166,7 +177,12 @@ void add_design_cell_command(CLI::App& app) {
   c->add_option("--r-max", a->r_max, "largest cell radius R*")->capture_default_str();
   c->add_option("--r-step", a->r_step, "radius step")->capture_default_str();
   c->add_option("--cells", a->cells, "estimator: paper or independent")->capture_default_str();
-  c->add_option("--bootstrap", a->bootstrap, "bootstrap resamples")->capture_default_str();
+  c->add_option("--bootstrap", a->bootstrap, "realisations of the interval model (>= 100; 0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--n-min", a->n_min, "power-law fit over radii with <n> >= n-min")->capture_default_str();
+  c->add_option("--max-wall-fraction", a->max_wall_fraction, "flag cells larger than this fraction of a wall")
+      ->capture_default_str();
   c->add_option("--seed", a->seed, "seed (bootstrap, cell selection, model walls)")->capture_default_str();
   c->add_option("--json", a->json, "also write the JSON summary here");
   c->add_option("--out", a->out, "output directory")->capture_default_str();
