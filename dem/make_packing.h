@@ -22,57 +22,16 @@
 #include <string>
 #include <vector>
 
+#include "dem/options.h"
 #include "dem/packing.h"
 #include "src/wall_force_field.h"
 
 namespace granforce::dem {
 
-struct DemOptions {
-  long particles = 8000;
-  double volume_fraction = 0.68;
-  double radius_ratio = 2.0;  // r_max / r_min
-  double r_max = 1.0;
-  double density = 1.0;
-  LawSpec law;
-  std::string protocol = "growth";  // growth | pressure
-  std::string relax = "fire";       // md | fire
-  std::uint64_t seed = 1;
-  int threads = 1;
-  double epsilon = 1e-7;      // stop when Ekin/Epot <= epsilon
-  double residual = 1e-6;     // FIRE also stops only when the force-balance residual <= this
-  double dt = 0;              // 0: t_c / dt_fraction of the smallest pair
-  double dt_fraction = 50;
-  bool allow_unstable = false;
-  double skin = 0;              // Verlet skin; 0: 0.3 r_min
-  long growth_steps = 0;        // 0: 20000 (md) or 2500 (fire: a quicker squeeze left FIRE
-                                //    fewer steps, 9.5-13.4 k against 18-29 k at N = 8000)
-  double initial_speed = 0.05;  // random velocity components uniform in ±(this · r_max / t_c)
-  double lattice_fraction = 0.1;  // growth: initial ν on the lattice (pressure: box 1/ν^(1/3) larger)
-  double pressure = 0;          // pressure protocol target (0: move walls to L(ν))
-  double wall_speed = 0;        // pressure protocol wall speed; 0: 0.02 r_max / t_c
-  long max_steps = 20'000'000;
-  std::string failure_dump;     // where the last good state goes when a run diverges ("" = nowhere)
-  bool progress = true;         // progress lines on stderr
-  long trace_steps = 0;         // record Ekin after each of the first trace_steps steps (bench)
-};
-
-// Rejects bad parameters with one message naming the option, before any work starts.
-void validate_options(const DemOptions& opt);
-
-// Resolved law: damping from the restitution coefficient for the smallest pair, Hertz reference
-// overlap, the timestep and its stability limit (both for the smallest pair).
-struct Timestep {
-  double contact_time = 0;     // t_c of the smallest pair (its reference stiffness for Hertz)
-  double dt = 0;
-  double stability_limit = 0;  // 2/ω0 = 2 √(m*/k) of the smallest pair (velocity Verlet)
-};
-LawSpec resolve_law(const LawSpec& law, double r_min, double density);
-Timestep timestep_for(const LawSpec& resolved, double r_min, double density, double dt_requested,
-                      double dt_fraction);
-
 // The seeded start: radii, cubic lattice, random velocities, box (growth: final box, radii at
 // their full values — the growth starts from lattice_fraction; pressure: enlarged box).
-Packing initial_packing(const DemOptions& opt);
+Packing initial_packing(const RunPlan& plan);
+Packing initial_packing(const DemOptions& opt);  // plan_run, then the above
 
 struct WallLoad {
   std::string name;
@@ -126,7 +85,8 @@ using ProgressFn = std::function<void(const std::string&)>;
 // Runs the whole protocol. Throws InputError on bad options, NumericalError on divergence (NaN,
 // overlap beyond r_min, energy growth during relaxation; the last good state is written to
 // opt.failure_dump first when set) or when max_steps pass without reaching the criterion.
-DemResult make_packing(const DemOptions& opt, const ProgressFn& progress = {});
+DemResult make_packing(const RunPlan& plan, const ProgressFn& progress = {});
+DemResult make_packing(const DemOptions& opt, const ProgressFn& progress = {});  // plan_run, then the above
 
 // The six wall fields of a packing (wall's own 2D coordinates: x0/x1 -> (y, z), y0/y1 -> (x, z),
 // z0/z1 -> (x, y), origin at the box corner), normal elastic force, particle radius; provenance

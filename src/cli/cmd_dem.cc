@@ -4,6 +4,7 @@
 #include <memory>
 #include <ostream>
 
+#include "dem/contact_law_table.h"
 #include "dem/make_packing.h"
 #include "dem/output.h"
 #include "src/atomic_file.h"
@@ -25,7 +26,7 @@ void add_dem_command(CLI::App& app) {
   c->add_option("--volume-fraction", opt->volume_fraction, "target volume fraction ν in (0, 0.9)")->capture_default_str();
   c->add_option("--radius-ratio", opt->radius_ratio, "r_max / r_min (radii uniform in [r_min, r_max])")->capture_default_str();
   c->add_option("--r-max", opt->r_max, "largest radius")->capture_default_str();
-  c->add_option("--law", opt->law.law, "contact law: lsd | hertz | hysteretic")->capture_default_str();
+  c->add_option("--law", opt->law.law, "contact law: " + dem::law_names(" | "))->capture_default_str();
   c->add_option("--kn", opt->law.k, "stiffness k (hysteretic: loading k1)")->capture_default_str();
   c->add_option("--k2", opt->law.k2, "hysteretic unloading stiffness")->capture_default_str();
   c->add_option("--gamma", opt->law.gamma, "damping coefficient; < 0: from --restitution for the smallest pair")->capture_default_str();
@@ -50,16 +51,17 @@ void add_dem_command(CLI::App& app) {
   c->add_flag("--quiet", *quiet, "no progress on stderr");
   c->add_option("--trace-ke", opt->trace_steps, "write Ekin after each of the first N steps to DIR/ke-trace.csv");
   c->callback([opt, out, json_path, quiet, write_data] {
-    dem::validate_options(*opt);
-    // Unwritable output is reported before any work starts.
-    dem::prepare_output_directory(*out);
     const std::string dir = *out;
-    if (*write_data) dem::write_lammps_data(dir + "/initial.data", dem::initial_packing(*opt));
     opt->failure_dump = dir + "/last-good.dump";
     opt->progress = !*quiet;
+    // Options validated and the law resolved once; then unwritable output is reported before any
+    // work starts.
+    const dem::RunPlan plan = dem::plan_run(*opt);
+    dem::prepare_output_directory(dir);
+    if (*write_data) dem::write_lammps_data(dir + "/initial.data", dem::initial_packing(plan));
     dem::ProgressFn progress;
     if (!*quiet) progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-    const dem::DemResult res = dem::make_packing(*opt, progress);
+    const dem::DemResult res = dem::make_packing(plan, progress);
     for (int w = 0; w < 6; ++w)
       write_field_csv(dir + "/wall-" + dem::kWallNames[w] + ".csv", res.walls[w]);
     auto meta = res.walls[0].provenance.parameters;
@@ -86,8 +88,7 @@ void add_dem_command(CLI::App& app) {
     in["radius_ratio"] = opt->radius_ratio;
     in["r_max"] = opt->r_max;
     in["law"] = res.packing.law.law;
-    in["kn"] = res.packing.law.k;
-    if (res.packing.law.law == "hysteretic") in["k2"] = res.packing.law.k2;
+    for (const dem::LawParam& q : plan.row->params(res.packing.law)) in[q.input] = q.value;
     in["gamma"] = res.packing.law.gamma;
     in["restitution"] = opt->law.restitution;
     in["protocol"] = opt->protocol;

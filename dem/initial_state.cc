@@ -1,0 +1,54 @@
+// The seeded start of a packing (declared in dem/make_packing.h): radii uniform in
+// [r_min, r_max] (stream 0), a cubic lattice, velocity components uniform in ±v0 (stream 1).
+#include <boost/random/uniform_real_distribution.hpp>
+#include <cmath>
+
+#include "dem/make_packing.h"
+#include "src/rng.h"
+
+namespace granforce::dem {
+
+Packing initial_packing(const RunPlan& plan) {
+  const DemOptions& opt = plan.opt;
+  const long N = opt.particles;
+  const double r_min = plan.r_min;
+  Packing p;
+  p.law = plan.law;
+  p.density = opt.density;
+  p.seed = opt.seed;
+  p.radii.resize(N);
+  Rng radii_rng = make_stream(opt.seed, 0);
+  boost::random::uniform_real_distribution<double> ur(r_min, opt.r_max);
+  double v = 0;
+  for (long i = 0; i < N; ++i) {
+    p.radii[i] = opt.radius_ratio == 1.0 ? opt.r_max : ur(radii_rng);
+    v += p.radii[i] * p.radii[i] * p.radii[i];
+  }
+  const double L = std::cbrt(4.0 / 3.0 * M_PI * v / opt.volume_fraction);
+  const long side = static_cast<long>(std::ceil(std::cbrt(static_cast<double>(N)) - 1e-9));
+  double Lbox = L;
+  if (opt.protocol == "pressure") {
+    Lbox = L * std::cbrt(opt.volume_fraction / opt.lattice_fraction);
+    Lbox = std::max(Lbox, static_cast<double>(side) * 2.0 * opt.r_max * 1.05);
+  }
+  const double a = Lbox / static_cast<double>(side);
+  p.box.lo = Eigen::Vector3d::Zero();
+  p.box.hi = Eigen::Vector3d(Lbox, Lbox, Lbox);
+  p.positions.resize(3, N);
+  p.velocities.resize(3, N);
+  const double v0 = opt.initial_speed * opt.r_max / plan.timestep.contact_time;
+  Rng vel_rng = make_stream(opt.seed, 1);
+  boost::random::uniform_real_distribution<double> uv(-v0, v0);
+  for (long i = 0; i < N; ++i) {
+    const long ix = i % side, iy = (i / side) % side, iz = i / (side * side);
+    p.positions.col(i) << (static_cast<double>(ix) + 0.5) * a, (static_cast<double>(iy) + 0.5) * a,
+        (static_cast<double>(iz) + 0.5) * a;
+    const double a0 = uv(vel_rng), a1 = uv(vel_rng), a2 = uv(vel_rng);
+    p.velocities.col(i) << a0, a1, a2;
+  }
+  return p;
+}
+
+Packing initial_packing(const DemOptions& opt) { return initial_packing(plan_run(opt)); }
+
+}  // namespace granforce::dem

@@ -1,0 +1,69 @@
+// The half Verlet list with a skin, independent of the contact law (one class for every law).
+//
+// Why this shape:
+// - A cell list sorts the particles by cell at every rebuild (counting sort), so neighbours in
+//   space are neighbours in memory; the engine applies the new order to its state.
+// - Half list: each pair once, j > i by slot, for Newton's third law as LAMMPS's `newton on`.
+//   Slots are in cell order, so "j > i" is the half stencil: cells before i's own are never scanned.
+// - Packed (CSR) rows, so the force loop streams through the list.
+// - Chunks of at least `span` rows, a fixed function of the list alone (not of the threads): the
+//   force loop adds every reaction force in an order fixed by the list (dem/contact_loop.h).
+// - The list stays valid while 2·(max displacement) + 2·(max radius growth) since the build is
+//   below the skin.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "dem/packing.h"
+#include "dem/particle_state.h"
+
+namespace granforce::dem {
+
+class NeighbourList {
+ public:
+  NeighbourList(int n, double skin, int threads);
+
+  // First half of a rebuild: cells of the current positions and the new slot order (new slot ->
+  // old slot). The old rows stay readable until build().
+  const std::vector<int>& sort(const ParticleState& s, const Box& box);
+  // Second half, on the state permuted by sort()'s order: rows of the pairs closer than
+  // r_i + r_j + skin, chunks, and the reference positions for stale().
+  void build(const ParticleState& s);
+  // True when some pair may have closed the skin since the last build.
+  bool stale(const ParticleState& s) const;
+
+  long row_begin(int i) const { return start_[i]; }
+  long row_end(int i) const { return start_[i + 1]; }
+  int neighbour(long k) const { return nbr_[k]; }
+  bool empty() const { return nbr_.empty(); }
+  std::size_t entries() const { return nbr_.size(); }
+
+  long span() const { return span_; }    // rows reach at most span - 1 slots ahead
+  long chunk() const { return chunk_; }  // rows per chunk, >= span
+  int chunks() const { return nchunks_; }
+  long builds() const { return builds_; }
+  double skin() const { return skin_; }
+
+  // Listed pairs (i < j, by original id), for the brute-force comparison in the tests.
+  std::vector<std::pair<long, long>> listed_pairs(const std::vector<long>& ids) const;
+
+ private:
+  static constexpr long kMaxChunks = 64;  // independent of the thread count
+
+  int n_;
+  double skin_;
+  int threads_;
+  int nc_[3] = {1, 1, 1};
+  std::vector<long> cell_of_, cell_start_, cell_fill_, lscratch_;
+  std::vector<int> order_;
+  std::vector<int> nbr_, count_, scratch_;  // nbr_: row i is [start_[i], start_[i+1])
+  std::vector<long> start_;
+  int cap_ = 32;
+  long span_ = 1, chunk_ = 1;
+  int nchunks_ = 1;
+  std::vector<double> x0_, y0_, z0_, r0_;
+  long builds_ = 0;
+};
+
+}  // namespace granforce::dem

@@ -1,0 +1,90 @@
+#include "dem/options.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "src/errors.h"
+
+namespace granforce::dem {
+
+namespace {
+
+std::string fmt_g(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+double sphere_mass(double r, double density) { return density * 4.0 / 3.0 * M_PI * r * r * r; }
+
+// Reduced mass of the smallest pair: the timestep and the damping are set for it.
+double smallest_pair_mass(double r_min, double density) { return 0.5 * sphere_mass(r_min, density); }
+
+}  // namespace
+
+const LawEntry& law_row(const std::string& name) {
+  if (const LawEntry* e = find_law(name)) return *e;
+  throw InputError("--law: unknown contact law '" + name + "' (" + law_names() + ")");
+}
+
+LawSpec resolve_law(const LawSpec& law, double r_min, double density) {
+  LawSpec s = law;
+  law_row(s.law).resolve(s, r_min, smallest_pair_mass(r_min, density));
+  return s;
+}
+
+// The timestep rule of every row: t_c of the linearised contact (reference_stiffness,
+// linear_damping) for the smallest pair; dt = t_c / dt_fraction unless given.
+Timestep timestep_for(const LawSpec& s, double r_min, double density, double dt_requested, double dt_fraction) {
+  const LawEntry& row = law_row(s.law);
+  const double m_eff = smallest_pair_mass(r_min, density);
+  const double k = row.reference_stiffness(s);
+  Timestep t;
+  t.contact_time = lsd_contact_time(k, row.linear_damping(s), m_eff);
+  if (!std::isfinite(t.contact_time)) t.contact_time = M_PI * std::sqrt(m_eff / k);  // overdamped
+  t.stability_limit = 2.0 * std::sqrt(m_eff / k);
+  t.dt = dt_requested > 0 ? dt_requested : t.contact_time / dt_fraction;
+  return t;
+}
+
+RunPlan plan_run(const DemOptions& o) {
+  auto bad = [](const std::string& m) { throw InputError(m); };
+  if (o.particles < 2) bad("--particles: need N >= 2, got " + std::to_string(o.particles));
+  if (o.particles > 50'000'000) bad("--particles: N = " + std::to_string(o.particles) + " is beyond this code's range (use LAMMPS and `granforce import lammps`)");
+  if (!(o.radius_ratio >= 1.0) || !std::isfinite(o.radius_ratio))
+    bad("--radius-ratio: r_max/r_min must be >= 1, got " + fmt_g(o.radius_ratio));
+  if (!(o.volume_fraction > 0.0 && o.volume_fraction < 0.9))
+    bad("--volume-fraction: ν must lie in (0, 0.9), got " + fmt_g(o.volume_fraction));
+  if (!(o.r_max > 0) || !std::isfinite(o.r_max)) bad("--r-max: must be > 0");
+  if (!(o.density > 0)) bad("--density: must be > 0");
+  if (o.protocol != "growth" && o.protocol != "pressure")
+    bad("--protocol: '" + o.protocol + "' is neither growth nor pressure");
+  if (o.relax != "md" && o.relax != "fire") bad("--relax: '" + o.relax + "' is neither md nor fire");
+  const LawEntry& row = law_row(o.law.law);
+  if (const std::string m = row.check(o.law); !m.empty()) bad(m);
+  if (o.law.gamma < 0 && !(o.law.restitution > 0 && o.law.restitution <= 1))
+    bad("--restitution: must lie in (0, 1], got " + fmt_g(o.law.restitution));
+  if (o.threads < 1) bad("--threads: must be >= 1");
+  if (!(o.epsilon > 0)) bad("--epsilon: must be > 0");
+  if (o.dt < 0 || !(o.dt_fraction > 0)) bad("--dt: must be > 0");
+  if (!(o.lattice_fraction > 0 && o.lattice_fraction <= 0.3)) bad("--lattice-fraction: must lie in (0, 0.3]");
+  if (o.lattice_fraction >= o.volume_fraction) bad("--volume-fraction: must exceed the initial lattice fraction " + fmt_g(o.lattice_fraction));
+  if (o.pressure < 0) bad("--pressure: must be >= 0");
+  if (o.max_steps < 1) bad("--max-steps: must be >= 1");
+  RunPlan plan;
+  plan.opt = o;
+  plan.row = &row;
+  plan.r_min = o.r_max / o.radius_ratio;
+  plan.law = resolve_law(o.law, plan.r_min, o.density);
+  plan.timestep = timestep_for(plan.law, plan.r_min, o.density, o.dt, o.dt_fraction);
+  const Timestep& ts = plan.timestep;
+  if (ts.dt > ts.stability_limit && !o.allow_unstable)
+    bad("--dt: " + fmt_g(ts.dt) + " exceeds the velocity-Verlet stability limit 2/ω0 = 2√(m*/k) = " +
+        fmt_g(ts.stability_limit) + " of the smallest pair (t_c = " + fmt_g(ts.contact_time) +
+        "); use --allow-unstable to cross it");
+  return plan;
+}
+
+void validate_options(const DemOptions& opt) { (void)plan_run(opt); }
+
+}  // namespace granforce::dem

@@ -1,0 +1,69 @@
+// The options of one packing and their validated, resolved form (the plan): the law's row,
+// its damping and reference values, and the timestep. plan_run validates and resolves once; every
+// later stage reads the plan.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "dem/contact_law_table.h"
+#include "dem/packing.h"
+
+namespace granforce::dem {
+
+struct DemOptions {
+  long particles = 8000;
+  double volume_fraction = 0.68;
+  double radius_ratio = 2.0;  // r_max / r_min
+  double r_max = 1.0;
+  double density = 1.0;
+  LawSpec law;
+  std::string protocol = "growth";  // growth | pressure
+  std::string relax = "fire";       // md | fire
+  std::uint64_t seed = 1;
+  int threads = 1;
+  double epsilon = 1e-7;      // stop when Ekin/Epot <= epsilon
+  double residual = 1e-6;     // FIRE also stops only when the force-balance residual <= this
+  double dt = 0;              // 0: t_c / dt_fraction of the smallest pair
+  double dt_fraction = 50;
+  bool allow_unstable = false;
+  double skin = 0;              // Verlet skin; 0: 0.3 r_min
+  long growth_steps = 0;        // 0: 20000 (md) or 2500 (fire: a quicker squeeze left FIRE
+                                //    fewer steps, 9.5-13.4 k against 18-29 k at N = 8000)
+  double initial_speed = 0.05;  // random velocity components uniform in ±(this · r_max / t_c)
+  double lattice_fraction = 0.1;  // growth: initial ν on the lattice (pressure: box 1/ν^(1/3) larger)
+  double pressure = 0;          // pressure protocol target (0: move walls to L(ν))
+  double wall_speed = 0;        // pressure protocol wall speed; 0: 0.02 r_max / t_c
+  long max_steps = 20'000'000;
+  std::string failure_dump;     // where the last good state goes when a run diverges ("" = nowhere)
+  bool progress = true;         // progress lines on stderr
+  long trace_steps = 0;         // record Ekin after each of the first trace_steps steps (bench)
+};
+
+// Resolved law: damping from the restitution coefficient for the smallest pair, Hertz reference
+// overlap, the timestep and its stability limit (both for the smallest pair).
+struct Timestep {
+  double contact_time = 0;     // t_c of the smallest pair (its reference stiffness for Hertz)
+  double dt = 0;
+  double stability_limit = 0;  // 2/ω0 = 2 √(m*/k) of the smallest pair (velocity Verlet)
+};
+LawSpec resolve_law(const LawSpec& law, double r_min, double density);
+Timestep timestep_for(const LawSpec& resolved, double r_min, double density, double dt_requested,
+                      double dt_fraction);
+
+// Options validated once, with the law resolved and the timestep chosen.
+struct RunPlan {
+  DemOptions opt;        // as given (opt.law unresolved: what the user asked for)
+  const LawEntry* row = nullptr;
+  LawSpec law;           // resolved (damping, reference values)
+  Timestep timestep;
+  double r_min = 0;      // r_max / radius_ratio
+};
+
+// Rejects bad parameters with one message naming the option, before any work starts (throws
+// InputError), and resolves the law and the timestep.
+RunPlan plan_run(const DemOptions& opt);
+// plan_run without keeping the plan.
+void validate_options(const DemOptions& opt);
+
+}  // namespace granforce::dem

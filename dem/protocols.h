@@ -1,0 +1,126 @@
+// The compression protocols (dem/make_packing.h describes them): growth of the radii in the
+// final box, or walls moving inward (to L(ν) at constant speed, or servo-controlled towards a
+// pressure). Both are damped MD (velocity Verlet) through the run's bookkeeping.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "dem/run_control.h"
+
+namespace granforce::dem {
+
+// Radii grow linearly from the lattice size s0 = (lattice_fraction/ν)^(1/3) to full size over
+// `growth_steps` steps.
+template <class Law>
+void compress_growth(Run<Law>& run) {
+  const DemOptions& opt = run.opt();
+  Engine<Law>& engine = run.engine();
+  const double dt = run.timestep().dt;
+  const int n = engine.size();
+  auto& r = engine.radius();
+  const auto& ids = engine.ids();
+  const long G = opt.growth_steps > 0 ? opt.growth_steps : (opt.relax == "md" ? 20000 : 2500);
+  const double s0 = std::cbrt(opt.lattice_fraction / opt.volume_fraction);
+  auto set_scale = [&](double s) {
+    for (int q = 0; q < n; ++q) r[q] = s * run.full_radius(ids[q]);
+  };
+  set_scale(s0);
+  engine.rebuild();
+  engine.template compute_forces<true>();
+  for (long g = 1; g <= G; ++g) {
+    const double s = s0 + (1.0 - s0) * static_cast<double>(g) / static_cast<double>(G);
+    run.md_step(dt, [&] { set_scale(s); });
+    run.after_step("growth", g, G, false);
+  }
+  set_scale(1.0);
+}
+
+// The cube of volume fraction ν for the full radii.
+inline Eigen::Vector3d target_box_lengths(const std::vector<double>& r_full, double nu) {
+  double v = 0;
+  for (double r : r_full) v += r * r * r;
+  const double L = std::cbrt(4.0 / 3.0 * M_PI * v / nu);
+  return Eigen::Vector3d(L, L, L);
+}
+
+// Walls move inward: to L(ν) at constant speed, or servo-controlled towards `pressure`.
+template <class Law>
+void compress_walls(Run<Law>& run) {
+  const DemOptions& opt = run.opt();
+  Engine<Law>& engine = run.engine();
+  const double dt = run.timestep().dt;
+  const double speed = opt.wall_speed > 0 ? opt.wall_speed : 0.05 * opt.r_max / run.timestep().contact_time;
+  const Eigen::Vector3d target_len = target_box_lengths(run.full_radii(), opt.volume_fraction);
+  engine.template compute_forces<true>();
+  const Eigen::Vector3d centre = 0.5 * (engine.box().lo + engine.box().hi);
+  long g = 0;
+  long settled = 0;
+  for (;;) {
+    ++g;
+    bool moving = false;
+    auto& wv = engine.wall_velocity();
+    const Box& b = engine.box();
+    const Eigen::Vector3d L = b.lengths();
+    for (int w = 0; w < 6; ++w) {
+      const int ax = w / 2;
+      const double inward = (w & 1) ? -1.0 : 1.0;
+      double v = 0;
+      if (opt.pressure > 0) {
+        const double area = L[(ax + 1) % 3] * L[(ax + 2) % 3];
+        const double p = engine.wall_force()[w] / area;
+        v = speed * std::clamp(1.0 - p / opt.pressure, -1.0, 1.0);
+        moving = true;
+      } else {
+        const double remaining = 0.5 * (L[ax] - target_len[ax]);
+        v = std::min(speed, remaining / dt);
+        if (remaining > 1e-12 * target_len[ax]) moving = true;
+      }
+      wv[w] = inward * v;
+    }
+    if (!moving) break;
+    run.md_step(dt, [&] {
+      Box& bx = engine.box();
+      for (int w = 0; w < 6; ++w) {
+        const int ax = w / 2;
+        if (w & 1)
+          bx.hi[ax] += wv[w] * dt;
+        else
+          bx.lo[ax] += wv[w] * dt;
+      }
+    });
+    const long est = opt.pressure > 0 ? 0 : g + static_cast<long>(0.5 * (L - target_len).maxCoeff() / (speed * dt));
+    run.after_step("walls", g, est, false);
+    if (opt.pressure > 0 && g % 100 == 0) {
+      bool ok = true;
+      for (int w = 0; w < 6; ++w) {
+        const int ax = w / 2;
+        const double area = L[(ax + 1) % 3] * L[(ax + 2) % 3];
+        ok = ok && std::abs(engine.wall_force()[w] / area / opt.pressure - 1.0) < 0.02;
+      }
+      settled = ok ? settled + 1 : 0;
+      if (settled >= 5) break;
+    }
+    if (run.steps() >= opt.max_steps)
+      run.fail("compression did not finish within " + std::to_string(opt.max_steps) + " steps");
+  }
+  // Exact target box (strain mode), centred where it started.
+  if (opt.pressure <= 0) {
+    engine.box().lo = centre - 0.5 * target_len;
+    engine.box().hi = centre + 0.5 * target_len;
+  }
+  engine.wall_velocity().fill(0.0);
+}
+
+// The compression of opt.protocol; the relaxation starts from its end.
+template <class Law>
+void compress(Run<Law>& run) {
+  run.take_snapshot();
+  if (run.opt().protocol == "growth")
+    compress_growth(run);
+  else
+    compress_walls(run);
+  run.end_compression();
+}
+
+}  // namespace granforce::dem
