@@ -28,23 +28,35 @@
 
 namespace granforce::dem {
 
-// Separation of slots i and j: the vector from j to i and the contact distance r_i + r_j.
+// Separation of slots i and j: the vector from j to i (minimum image along periodic axes) and the
+// contact distance r_i + r_j.
 struct PairGap {
   double dx, dy, dz, d2, rs;
   bool touching() const { return d2 < rs * rs; }
 };
-inline PairGap pair_gap(const ParticleState& s, long i, long j) {
-  const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+template <bool Periodic>
+inline PairGap pair_gap(const ParticleState& s, const MinimumImage& mi, long i, long j) {
+  double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+  if constexpr (Periodic) mi.wrap(dx, dy);
+  const double dz = s.z[i] - s.z[j];
   return {dx, dy, dz, dx * dx + dy * dy + dz * dz, s.r[i] + s.r[j]};
+}
+inline PairGap pair_gap(const ParticleState& s, const MinimumImage& mi, long i, long j) {
+  return mi.periodic ? pair_gap<true>(s, mi, i, j) : pair_gap<false>(s, mi, i, j);
 }
 
 // Distance of a centre from each wall (x0, x1, y0, y1, z0, z1), measured into the box; wall w
-// pushes along +axis (w even) or -axis (w odd).
+// pushes along +axis (w even) or -axis (w odd). A periodic box has no x and y walls: their gaps
+// are infinite.
 inline void wall_gaps(double xi, double yi, double zi, const Box& b, double gap[6]) {
-  gap[0] = xi - b.lo.x();
-  gap[1] = b.hi.x() - xi;
-  gap[2] = yi - b.lo.y();
-  gap[3] = b.hi.y() - yi;
+  if (b.periodic_xy) {
+    gap[0] = gap[1] = gap[2] = gap[3] = INFINITY;
+  } else {
+    gap[0] = xi - b.lo.x();
+    gap[1] = b.hi.x() - xi;
+    gap[2] = yi - b.lo.y();
+    gap[3] = b.hi.y() - yi;
+  }
   gap[4] = zi - b.lo.z();
   gap[5] = b.hi.z() - zi;
 }
@@ -103,6 +115,15 @@ class ContactLoop {
   template <bool Damping>
   void compute(ParticleState& s, const NeighbourList& list, const Box& box, const std::array<double, 6>& wall_v,
                int threads) {
+    if (box.periodic_xy)
+      compute<Damping, true>(s, list, box, wall_v, threads);
+    else
+      compute<Damping, false>(s, list, box, wall_v, threads);
+  }
+  template <bool Damping, bool Periodic>
+  void compute(ParticleState& s, const NeighbourList& list, const Box& box, const std::array<double, 6>& wall_v,
+               int threads) {
+    const MinimumImage mi(box);
     const int n = s.size();
     const long span = list.span(), chunk = list.chunk();
     const int nchunks = list.chunks();
@@ -126,7 +147,7 @@ class ContactLoop {
           double fxi = 0, fyi = 0, fzi = 0;
           for (long k = list.row_begin(static_cast<int>(i)), kend = list.row_end(static_cast<int>(i)); k < kend; ++k) {
             const int j = list.neighbour(k);
-            const PairGap g = pair_gap(s, i, j);
+            const PairGap g = pair_gap<Periodic>(s, mi, i, j);
             double* hist = H > 0 ? &hist_[static_cast<std::size_t>(k) * H] : hist_dummy;
             if (!g.touching()) {
               if constexpr (H > 0) hist[0] = 0.0;
@@ -211,11 +232,12 @@ class ContactLoop {
 
   // Every listed pair with overlap > 0 (i < j by slot): visit(i, j, distance, overlap, elastic force).
   template <class Visit>
-  void for_each_contact(const ParticleState& s, const NeighbourList& list, Visit&& visit) const {
+  void for_each_contact(const ParticleState& s, const NeighbourList& list, const Box& box, Visit&& visit) const {
+    const MinimumImage mi(box);
     for (int i = 0; i < s.size(); ++i)
       for (long k = list.row_begin(i); k < list.row_end(i); ++k) {
         const int j = list.neighbour(k);
-        const PairGap g = pair_gap(s, i, j);
+        const PairGap g = pair_gap(s, mi, i, j);
         if (!g.touching()) continue;
         double h[H > 0 ? H : 1] = {};
         if constexpr (H > 0) std::copy_n(&hist_[static_cast<std::size_t>(k) * H], H, h);

@@ -113,17 +113,18 @@ class Engine {
 
   // Cell list -> spatial sort -> half Verlet list, history carried by particle ids.
   void rebuild() {
+    if (box_.periodic_xy) wrap_into_box();
     const std::vector<int>& order = list_.sort(state_, box_);
     loop_.save_history(state_, list_, order);
     state_.permute(order);
-    list_.build(state_);
+    list_.build(state_, box_);
     loop_.on_rebuild(state_, list_);
   }
 
   // Every pair in the list with overlap > 0 (i < j by slot): visit(i, j, distance, overlap, force).
   template <class Visit>
   void for_each_contact(Visit&& visit) const {
-    loop_.for_each_contact(state_, list_, visit);
+    loop_.for_each_contact(state_, list_, box_, visit);
   }
   // Each particle-wall contact: visit(slot, wall index, overlap, elastic force).
   template <class Visit>
@@ -144,6 +145,16 @@ class Engine {
   }
 
  private:
+  // Centres back into [lo, hi) along the periodic axes (only at a rebuild: between rebuilds the
+  // minimum image covers a centre that has drifted out).
+  void wrap_into_box() {
+    const double lx = box_.hi.x() - box_.lo.x(), ly = box_.hi.y() - box_.lo.y();
+    for (int i = 0; i < size(); ++i) {
+      state_.x[i] -= lx * std::floor((state_.x[i] - box_.lo.x()) / lx);
+      state_.y[i] -= ly * std::floor((state_.y[i] - box_.lo.y()) / ly);
+    }
+  }
+
   int threads_;
   ParticleState state_;
   NeighbourList list_;

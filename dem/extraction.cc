@@ -1,6 +1,7 @@
 #include "dem/extraction.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <numeric>
 #include <vector>
@@ -48,13 +49,16 @@ std::array<WallForceField, 6> wall_fields_from(const Analysis& a, const Particle
               [&](std::size_t p, std::size_t q) { return st.id[a.wall_slot[w][p]] < st.id[a.wall_slot[w][q]]; });
     WallForceField& f = out[w];
     f.wall = {L[u], L[v], r_max};
+    f.wall.periodic = box.periodic_xy;
     const auto m = static_cast<Eigen::Index>(idx.size());
     f.positions.resize(2, m);
     f.forces.resize(m);
     f.radii.resize(m);
     for (Eigen::Index k = 0; k < m; ++k) {
       const long s = a.wall_slot[w][idx[k]];
-      const double c[3] = {st.x[s] - box.lo.x(), st.y[s] - box.lo.y(), st.z[s] - box.lo.z()};
+      double c[3] = {st.x[s] - box.lo.x(), st.y[s] - box.lo.y(), st.z[s] - box.lo.z()};
+      if (box.periodic_xy)  // the image inside the box
+        for (int q = 0; q < 2; ++q) c[q] -= L[q] * std::floor(c[q] / L[q]);
       f.positions(0, k) = std::clamp(c[u], 0.0, L[u]);
       f.positions(1, k) = std::clamp(c[v], 0.0, L[v]);
       f.forces[k] = std::max(0.0, a.wall_f[w][idx[k]]);
@@ -79,6 +83,7 @@ std::map<std::string, std::string> packing_parameters(const Packing& p, double n
   double rmin = p.radii.minCoeff(), rmax = p.radii.maxCoeff();
   m["r_min_sample"] = fmt_g(rmin, 17);
   m["r_max_sample"] = fmt_g(rmax, 17);
+  if (p.box.periodic_xy) m["periodic"] = "xy";
   m["box"] = fmt_g(p.box.lo.x(), 17) + " " + fmt_g(p.box.hi.x(), 17) + " " + fmt_g(p.box.lo.y(), 17) + " " +
              fmt_g(p.box.hi.y(), 17) + " " + fmt_g(p.box.lo.z(), 17) + " " + fmt_g(p.box.hi.z(), 17);
   return m;

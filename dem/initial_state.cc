@@ -8,6 +8,46 @@
 
 namespace granforce::dem {
 
+namespace {
+
+// The cuboid scene (--box): lengths of opt.box's shape scaled to volume L³ (exactly ν for the
+// sampled radii), an nx x ny x nz lattice with nx ny nz >= N cells of near-equal sides, then the
+// same velocity stream as the cube.
+Packing in_cuboid(const RunPlan& plan, Packing p, double L) {
+  const DemOptions& opt = plan.opt;
+  const long N = opt.particles;
+  const Eigen::Vector3d shape(opt.box[0], opt.box[1], opt.box[2]);
+  const Eigen::Vector3d len = shape * (L / std::cbrt(shape.prod()));
+  const double a0 = std::cbrt(len.prod() / static_cast<double>(N));
+  long nc[3];
+  for (int q = 0; q < 3; ++q) nc[q] = std::max(1L, static_cast<long>(std::floor(len[q] / a0)));
+  while (nc[0] * nc[1] * nc[2] < N) {  // refine the axis with the widest spacing
+    int w = 0;
+    for (int q = 1; q < 3; ++q)
+      if (len[q] / static_cast<double>(nc[q]) > len[w] / static_cast<double>(nc[w])) w = q;
+    ++nc[w];
+  }
+  p.box.lo = Eigen::Vector3d::Zero();
+  p.box.hi = len;
+  p.box.periodic_xy = opt.periodic_xy;
+  p.positions.resize(3, N);
+  p.velocities.resize(3, N);
+  const double v0 = opt.initial_speed * opt.r_max / plan.timestep.contact_time;
+  Rng vel_rng = make_stream(opt.seed, 1);
+  boost::random::uniform_real_distribution<double> uv(-v0, v0);
+  for (long i = 0; i < N; ++i) {
+    const long ix = i % nc[0], iy = (i / nc[0]) % nc[1], iz = i / (nc[0] * nc[1]);
+    p.positions.col(i) << (static_cast<double>(ix) + 0.5) * len[0] / static_cast<double>(nc[0]),
+        (static_cast<double>(iy) + 0.5) * len[1] / static_cast<double>(nc[1]),
+        (static_cast<double>(iz) + 0.5) * len[2] / static_cast<double>(nc[2]);
+    const double a0v = uv(vel_rng), a1 = uv(vel_rng), a2 = uv(vel_rng);
+    p.velocities.col(i) << a0v, a1, a2;
+  }
+  return p;
+}
+
+}  // namespace
+
 Packing initial_packing(const RunPlan& plan) {
   const DemOptions& opt = plan.opt;
   const long N = opt.particles;
@@ -25,6 +65,7 @@ Packing initial_packing(const RunPlan& plan) {
     v += p.radii[i] * p.radii[i] * p.radii[i];
   }
   const double L = std::cbrt(4.0 / 3.0 * M_PI * v / opt.volume_fraction);
+  if (opt.box[0] > 0) return in_cuboid(plan, std::move(p), L);
   const long side = static_cast<long>(std::ceil(std::cbrt(static_cast<double>(N)) - 1e-9));
   double Lbox = L;
   if (opt.protocol == "pressure") {
@@ -34,6 +75,7 @@ Packing initial_packing(const RunPlan& plan) {
   const double a = Lbox / static_cast<double>(side);
   p.box.lo = Eigen::Vector3d::Zero();
   p.box.hi = Eigen::Vector3d(Lbox, Lbox, Lbox);
+  p.box.periodic_xy = opt.periodic_xy;
   p.positions.resize(3, N);
   p.velocities.resize(3, N);
   const double v0 = opt.initial_speed * opt.r_max / plan.timestep.contact_time;

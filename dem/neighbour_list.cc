@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "src/errors.h"
 
 namespace granforce::dem {
 
@@ -45,9 +48,7 @@ const std::vector<int>& NeighbourList::sort(const ParticleState& s, const Box& b
   return order_;
 }
 
-void NeighbourList::build(const ParticleState& s) {
-  for (int q = 0; q < n_; ++q) lscratch_[q] = cell_of_[order_[q]];
-  cell_of_.swap(lscratch_);
+void NeighbourList::rows_walled(const ParticleState& s) {
   const int* nc = nc_;
   const double* x = s.x.data();
   const double* y = s.y.data();
@@ -88,6 +89,79 @@ void NeighbourList::build(const ParticleState& s) {
     }
     if (overflow < cap_) break;  // the branch-free append needs one spare slot
     cap_ = overflow + 16;
+  }
+}
+
+// Periodic in x and y (Box::periodic_xy): the stencil's cells wrap, so the slot ranges of one
+// stencil row are up to two per row, and "j > i" is tested per pair (the row order no longer
+// gives it). Distances are minimum-image. Needs at least 3 cells across each periodic axis, so
+// that no cell enters the stencil twice.
+void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
+  const int* nc = nc_;
+  const double* x = s.x.data();
+  const double* y = s.y.data();
+  const double* z = s.z.data();
+  const double* r = s.r.data();
+  const MinimumImage mi(box);
+  for (;;) {
+    scratch_.resize(static_cast<std::size_t>(n_) * cap_);
+    int overflow = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow)
+    for (int i = 0; i < n_; ++i) {
+      const long c = cell_of_[i];
+      const int cx = static_cast<int>(c % nc[0]), cy = static_cast<int>((c / nc[0]) % nc[1]),
+                cz = static_cast<int>(c / (static_cast<long>(nc[0]) * nc[1]));
+      const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
+      // x ranges of cells cx-1..cx+1 with wrap: one or two contiguous pieces.
+      int xr[2][2];
+      int nxr = 0;
+      if (cx - 1 >= 0 && cx + 1 < nc[0]) {
+        xr[nxr][0] = cx - 1, xr[nxr][1] = cx + 1, ++nxr;
+      } else if (cx - 1 < 0) {
+        xr[nxr][0] = 0, xr[nxr][1] = cx + 1, ++nxr;
+        xr[nxr][0] = nc[0] - 1, xr[nxr][1] = nc[0] - 1, ++nxr;
+      } else {
+        xr[nxr][0] = cx - 1, xr[nxr][1] = nc[0] - 1, ++nxr;
+        xr[nxr][0] = 0, xr[nxr][1] = 0, ++nxr;
+      }
+      int cnt = 0;
+      int* nb = &scratch_[static_cast<std::size_t>(i) * cap_];
+      const int last = cap_ - 1;
+      for (int ez = std::max(0, cz - 1); ez <= std::min(nc[2] - 1, cz + 1); ++ez)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int ey = (cy + dy + nc[1]) % nc[1];
+          const long row = (static_cast<long>(ez) * nc[1] + ey) * nc[0];
+          for (int q = 0; q < nxr; ++q) {
+            const long j0 = std::max<long>(i + 1, cell_start_[row + xr[q][0]]);
+            const long j1 = cell_start_[row + xr[q][1] + 1];
+            for (long j = j0; j < j1; ++j) {
+              double dx = xi - x[j], dy2 = yi - y[j];
+              mi.wrap(dx, dy2);
+              const double dz = zi - z[j];
+              const double rc = ri + r[j] + skin_;
+              nb[std::min(cnt, last)] = static_cast<int>(j);
+              cnt += dx * dx + dy2 * dy2 + dz * dz < rc * rc ? 1 : 0;
+            }
+          }
+        }
+      count_[i] = cnt;
+      overflow = std::max(overflow, cnt);
+    }
+    if (overflow < cap_) break;
+    cap_ = overflow + 16;
+  }
+}
+
+void NeighbourList::build(const ParticleState& s, const Box& box) {
+  for (int q = 0; q < n_; ++q) lscratch_[q] = cell_of_[order_[q]];
+  cell_of_.swap(lscratch_);
+  if (box.periodic_xy) {
+    if (nc_[0] < 3 || nc_[1] < 3)
+      throw InputError("--box: a periodic length must hold at least 3 neighbour cells of 2 r_max + skin (" +
+                       std::to_string(nc_[0]) + " x " + std::to_string(nc_[1]) + " here)");
+    rows_periodic(s, box);
+  } else {
+    rows_walled(s);
   }
   start_[0] = 0;
   for (int i = 0; i < n_; ++i) start_[i + 1] = start_[i] + count_[i];

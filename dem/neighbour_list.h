@@ -29,7 +29,7 @@ class NeighbourList {
   const std::vector<int>& sort(const ParticleState& s, const Box& box);
   // Second half, on the state permuted by sort()'s order: rows of the pairs closer than
   // r_i + r_j + skin, chunks, and the reference positions for stale().
-  void build(const ParticleState& s);
+  void build(const ParticleState& s, const Box& box);
   // True when some pair may have closed the skin since the last build.
   bool stale(const ParticleState& s) const;
 
@@ -49,6 +49,9 @@ class NeighbourList {
   std::vector<std::pair<long, long>> listed_pairs(const std::vector<long>& ids) const;
 
  private:
+  void rows_walled(const ParticleState& s);
+  void rows_periodic(const ParticleState& s, const Box& box);
+
   static constexpr long kMaxChunks = 64;  // independent of the thread count
 
   int n_;

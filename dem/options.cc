@@ -1,5 +1,6 @@
 #include "dem/options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -47,8 +48,28 @@ Timestep timestep_for(const LawSpec& s, double r_min, double density, double dt_
   return t;
 }
 
-RunPlan plan_run(const DemOptions& o) {
+// N for a box of the given lengths (units of r_max) at ν: V ν / ((4/3) π <r³>), <r³> of radii
+// uniform in [r_min, r_max] = (r_max⁴ - r_min⁴) / (4 (r_max - r_min)).
+long particles_for_box(const DemOptions& o) {
+  const double r1 = o.r_max, r0 = o.r_max / o.radius_ratio;
+  const double r3 = o.radius_ratio == 1.0 ? r1 * r1 * r1 : (r1 * r1 * r1 * r1 - r0 * r0 * r0 * r0) / (4.0 * (r1 - r0));
+  const double V = o.box[0] * o.box[1] * o.box[2] * r1 * r1 * r1;
+  return std::lround(o.volume_fraction * V / (4.0 / 3.0 * M_PI * r3));
+}
+
+RunPlan plan_run(const DemOptions& given) {
   auto bad = [](const std::string& m) { throw InputError(m); };
+  DemOptions o = given;
+  const bool has_box = o.box[0] != 0 || o.box[1] != 0 || o.box[2] != 0;
+  if (has_box) {
+    for (double l : o.box)
+      if (!(l > 0) || !std::isfinite(l)) bad("--box: LX,LY,LZ must be three lengths > 0 (units of --r-max)");
+    if (o.protocol != "growth") bad("--box: only with --protocol growth");
+    if (o.particles == 0 && std::isfinite(o.radius_ratio) && o.radius_ratio >= 1.0 && o.volume_fraction > 0 &&
+        o.volume_fraction < 0.9)
+      o.particles = particles_for_box(o);
+  }
+  if (o.periodic_xy && o.protocol != "growth") bad("--periodic: only with --protocol growth");
   if (o.particles < 2) bad("--particles: need N >= 2, got " + std::to_string(o.particles));
   if (o.particles > 50'000'000) bad("--particles: N = " + std::to_string(o.particles) + " is beyond this code's range (use LAMMPS and `granforce import lammps`)");
   if (!(o.radius_ratio >= 1.0) || !std::isfinite(o.radius_ratio))
@@ -76,6 +97,7 @@ RunPlan plan_run(const DemOptions& o) {
   plan.row = &row;
   plan.r_min = o.r_max / o.radius_ratio;
   plan.law = resolve_law(o.law, plan.r_min, o.density);
+  plan.growth_steps = o.growth_steps > 0 ? o.growth_steps : default_growth_steps(o);
   plan.timestep = timestep_for(plan.law, plan.r_min, o.density, o.dt, o.dt_fraction);
   const Timestep& ts = plan.timestep;
   if (ts.dt > ts.stability_limit && !o.allow_unstable)
@@ -86,5 +108,10 @@ RunPlan plan_run(const DemOptions& o) {
 }
 
 void validate_options(const DemOptions& opt) { (void)plan_run(opt); }
+
+long default_growth_steps(const DemOptions& o) {
+  const double base = o.relax == "md" ? 20000 : 2500;
+  return std::lround(base * std::max(1.0, std::pow(o.radius_ratio / 2.0, 1.5)));
+}
 
 }  // namespace granforce::dem

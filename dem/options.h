@@ -3,6 +3,7 @@
 // later stage reads the plan.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -28,8 +29,9 @@ struct DemOptions {
   double dt_fraction = 50;
   bool allow_unstable = false;
   double skin = 0;              // Verlet skin; 0: 0.3 r_min
-  long growth_steps = 0;        // 0: 20000 (md) or 2500 (fire: a quicker squeeze left FIRE
-                                //    fewer steps, 9.5-13.4 k against 18-29 k at N = 8000)
+  long growth_steps = 0;        // 0: from the radius range, default_growth_steps() (ratio 2:
+                                //    20000 md, 2500 fire: a quicker squeeze left FIRE fewer
+                                //    steps, 9.5-13.4 k against 18-29 k at N = 8000)
   double initial_speed = 0.05;  // random velocity components uniform in ±(this · r_max / t_c)
   double lattice_fraction = 0.1;  // growth: initial ν on the lattice (pressure: box 1/ν^(1/3) larger)
   double pressure = 0;          // pressure protocol target (0: move walls to L(ν))
@@ -38,6 +40,11 @@ struct DemOptions {
   std::string failure_dump;     // where the last good state goes when a run diverges ("" = nowhere)
   bool progress = true;         // progress lines on stderr
   long trace_steps = 0;         // record Ekin after each of the first trace_steps steps (bench)
+  // Scene: {0, 0, 0} is the cube of N spheres. Otherwise a cuboid LX x LY x LZ in units of r_max
+  // (its shape; its size gives exactly ν for the sampled radii), and particles = 0 takes N from
+  // the box and ν: N = round(ν V / ((4/3) π <r³>)).
+  std::array<double, 3> box = {0, 0, 0};
+  bool periodic_xy = false;     // periodic along x and y, walls only at z0 and z1 (growth only)
 };
 
 // Resolved law: damping from the restitution coefficient for the smallest pair, Hertz reference
@@ -58,7 +65,19 @@ struct RunPlan {
   LawSpec law;           // resolved (damping, reference values)
   Timestep timestep;
   double r_min = 0;      // r_max / radius_ratio
+  long growth_steps = 0;  // growth protocol: opt.growth_steps or default_growth_steps
 };
+
+// Growth steps from the radius range: 2500 (FIRE) or 20000 (MD) at r_max/r_min <= 2, and for a
+// wider range as many more as the contact time of the largest pair grows against the smallest:
+// G = G_2 · max(1, (ratio/2)^{3/2}).
+//
+// Why: dt is t_c/50 of the smallest pair, but the large spheres respond on their own contact time,
+// t_c ∝ √m ∝ r^{3/2}, so at ratio 3 a growth of G_2 steps lasts (2/3)^{3/2} = 0.54 of the large
+// pairs' contact times it lasts at ratio 2; they overshoot (measured at N = 4000, ν = 0.68, seed
+// 1: overlap 0.38 > r_min at step 2400 of 2500; 3750 steps still left ν = 0.70 at 0.35 > r_min).
+// Holding G in units of the largest pair's t_c keeps ratio 2 at today's numbers.
+long default_growth_steps(const DemOptions& opt);
 
 // Rejects bad parameters with one message naming the option, before any work starts (throws
 // InputError), and resolves the law and the timestep.

@@ -20,7 +20,7 @@ void write_lammps_dump(const std::string& path, const Packing& p, long timestep)
   write_atomically(path, [&](std::ostream& o) {
     o << "ITEM: TIMESTEP\n" << timestep << "\n";
     o << "ITEM: NUMBER OF ATOMS\n" << p.size() << "\n";
-    o << "ITEM: BOX BOUNDS ff ff ff\n";
+    o << (p.box.periodic_xy ? "ITEM: BOX BOUNDS pp pp ff\n" : "ITEM: BOX BOUNDS ff ff ff\n");
     for (int a = 0; a < 3; ++a) o << g17(p.box.lo[a]) << ' ' << g17(p.box.hi[a]) << '\n';
     o << "ITEM: ATOMS id type radius x y z vx vy vz\n";
     for (Eigen::Index i = 0; i < p.size(); ++i)

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,11 +25,25 @@ struct LawSpec {
 };
 
 // Axis-aligned box; its six faces are the walls x0 (x = lo.x), x1 (x = hi.x), y0, y1, z0, z1.
+// periodic_xy: periodic along x and y with walls only at z0 and z1 (a wall without edges).
 struct Box {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero();
   Eigen::Vector3d hi = Eigen::Vector3d::Ones();
+  bool periodic_xy = false;
   double volume() const { return (hi - lo).prod(); }
   Eigen::Vector3d lengths() const { return hi - lo; }
+};
+
+// Minimum-image convention along the periodic axes of a box (x and y when periodic_xy).
+struct MinimumImage {
+  bool periodic;
+  double lx, ly;
+  explicit MinimumImage(const Box& b)
+      : periodic(b.periodic_xy), lx(b.hi.x() - b.lo.x()), ly(b.hi.y() - b.lo.y()) {}
+  void wrap(double& dx, double& dy) const {
+    dx -= lx * std::round(dx / lx);
+    dy -= ly * std::round(dy / ly);
+  }
 };
 
 struct Packing {

@@ -11,7 +11,7 @@
 namespace granforce::dem {
 
 // Radii grow linearly from the lattice size s0 = (lattice_fraction/ν)^(1/3) to full size over
-// `growth_steps` steps.
+// the plan's growth steps (dem/options.h: default_growth_steps).
 template <class Law>
 void compress_growth(Run<Law>& run) {
   const DemOptions& opt = run.opt();
@@ -20,7 +20,7 @@ void compress_growth(Run<Law>& run) {
   const int n = engine.size();
   auto& r = engine.radius();
   const auto& ids = engine.ids();
-  const long G = opt.growth_steps > 0 ? opt.growth_steps : (opt.relax == "md" ? 20000 : 2500);
+  const long G = run.plan().growth_steps;
   const double s0 = std::cbrt(opt.lattice_fraction / opt.volume_fraction);
   auto set_scale = [&](double s) {
     for (int q = 0; q < n; ++q) r[q] = s * run.full_radius(ids[q]);

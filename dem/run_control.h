@@ -49,6 +49,7 @@ class Run {
 
   Engine<Law>& engine() { return engine_; }
   const DemOptions& opt() const { return opt_; }
+  const RunPlan& plan() const { return plan_; }
   const Timestep& timestep() const { return plan_.timestep; }
   double r_min() const { return r_min_; }
   // Full radius of particle `id` (the growth protocol scales them).

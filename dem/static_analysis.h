@@ -127,8 +127,15 @@ Analysis analyse(Engine<Law>& e) {
   for (const auto& p : pairs) {
     BulkContact c;
     // Normal from j to i; the contact point halfway through the overlap region.
-    const Eigen::Vector3d xi(e.x()[p.i], e.y()[p.i], e.z()[p.i]);
+    // Minimum image: in a periodic box xi is the image of i nearest to j.
     const Eigen::Vector3d xj(e.x()[p.j], e.y()[p.j], e.z()[p.j]);
+    Eigen::Vector3d xi(e.x()[p.i], e.y()[p.i], e.z()[p.i]);
+    if (box.periodic_xy) {
+      double dx = xi.x() - xj.x(), dy = xi.y() - xj.y();
+      MinimumImage(box).wrap(dx, dy);
+      xi.x() = xj.x() + dx;
+      xi.y() = xj.y() + dy;
+    }
     Eigen::Vector3d nrm = (xi - xj) / p.d;
     const double ri = e.radius()[p.i], rj = e.radius()[p.j];
     const double delta = ri + rj - p.d;

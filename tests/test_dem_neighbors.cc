@@ -81,3 +81,31 @@ TEST_CASE("Contacts found through a stale list match brute force while the skin 
   }
   CHECK(e.rebuilds() > rebuilds_before);  // the moves did force at least one rebuild
 }
+
+TEST_CASE("Periodic in x and y: the list holds exactly the minimum-image brute-force pairs", "[unit]") {
+  for (std::uint64_t seed : {1u, 2u}) {
+    for (int threads : {1, 2}) {
+      Packing p = random_config(600, 12.0, seed);
+      p.box.periodic_xy = true;
+      const double skin = 0.2;
+      std::vector<std::pair<long, long>> brute;
+      long across = 0;  // pairs that touch only through the periodic boundary
+      const MinimumImage mi(p.box);
+      for (long i = 0; i < p.size(); ++i)
+        for (long j = i + 1; j < p.size(); ++j) {
+          double dx = p.positions(0, i) - p.positions(0, j), dy = p.positions(1, i) - p.positions(1, j);
+          const double raw2 = dx * dx + dy * dy;
+          mi.wrap(dx, dy);
+          const double dz = p.positions(2, i) - p.positions(2, j);
+          const double rc = p.radii[i] + p.radii[j] + skin;
+          if (dx * dx + dy * dy + dz * dz < rc * rc) {
+            brute.emplace_back(i, j);
+            if (raw2 + dz * dz >= rc * rc) ++across;
+          }
+        }
+      Engine<LinearSpringDashpot> e(p, {1e5, 0}, skin, threads);
+      CHECK(across > 20);  // the test exercises the wrap
+      CHECK(e.listed_pairs() == brute);
+    }
+  }
+}

@@ -112,6 +112,29 @@ TEST_CASE("Hysteretic and Hertz packings become static", "[physics]") {
   }
 }
 
+TEST_CASE("Periodic slab: static, load only on z0 and z1, which balance, and periodic wall fields", "[physics]") {
+  DemOptions o = small("fire");
+  o.particles = 0;  // from the box: 14 x 14 x 6 r_max at ν = 0.68, N = round(ν V / ((4/3) π <r³>)) = 407
+  o.box = {14, 14, 6};
+  o.periodic_xy = true;
+  const DemResult r = make_packing(o);
+  const DemStats& s = r.stats;
+  CHECK(s.particles == 407);
+  CHECK(s.converged);
+  CHECK(s.volume_fraction == Approx(o.volume_fraction).epsilon(1e-9));
+  for (int w = 0; w < 4; ++w) CHECK(s.walls[w].contacts == 0);
+  for (int w = 4; w < 6; ++w) {
+    REQUIRE(r.walls[w].size() > 10);
+    CHECK(r.walls[w].wall.periodic);
+    CHECK(r.walls[w].forces.sum() == Approx(s.walls[w].force).epsilon(1e-12));
+  }
+  // Force balance along z as in check_static_packing: |F(z0) - F(z1)| <= 2 N residual <f>.
+  CHECK(std::abs(s.walls[4].force - s.walls[5].force) <=
+        2.0 * s.particles * s.force_balance_residual * s.mean_contact_force + 1e-9 * s.walls[4].force);
+  // No wall layer along x and y: fewer rattlers than a walled box of the same N would have.
+  CHECK(s.rattlers < s.particles / 20);
+}
+
 TEST_CASE("Dump round trip through the LAMMPS importer gives the same wall fields", "[unit]") {
   DemOptions o = small("fire");
   o.particles = 200;

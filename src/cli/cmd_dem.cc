@@ -1,5 +1,6 @@
 // `granforce dem`: a static frictionless polydisperse packing in a walled cube and its six wall
 // force fields (dem/make_packing.h has the protocol).
+#include <array>
 #include <cstdio>
 #include <memory>
 #include <ostream>
@@ -21,6 +22,8 @@ void add_dem_command(CLI::App& app) {
   auto json_path = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
   auto write_data = std::make_shared<bool>(false);
+  auto box = std::make_shared<std::string>();
+  auto periodic = std::make_shared<std::string>();
   CLI::App* c = app.add_subcommand("dem", "Make a static frictionless packing in a walled cube and its six wall force fields");
   c->add_option("--particles", opt->particles, "number of spheres N")->capture_default_str();
   c->add_option("--volume-fraction", opt->volume_fraction, "target volume fraction ν in (0, 0.9)")->capture_default_str();
@@ -42,16 +45,30 @@ void add_dem_command(CLI::App& app) {
   c->add_option("--dt-fraction", opt->dt_fraction, "default dt = t_c / this")->capture_default_str();
   c->add_flag("--allow-unstable", opt->allow_unstable, "accept a timestep past the stability limit");
   c->add_option("--skin", opt->skin, "Verlet skin (default 0.3 r_min)");
-  c->add_option("--growth-steps", opt->growth_steps, "growth protocol: steps of growth (default 20000 md, 2500 fire)");
+  c->add_option("--growth-steps", opt->growth_steps, "growth protocol: steps of growth (default 2500 fire, 20000 md, times (ratio/2)^1.5 beyond ratio 2)");
   c->add_option("--wall-speed", opt->wall_speed, "pressure protocol: wall speed (default 0.05 r_max/t_c)");
   c->add_option("--max-steps", opt->max_steps, "give up after this many steps")->capture_default_str();
   c->add_option("--out", *out, "output directory")->required();
   c->add_option("--json", *json_path, "summary path (default DIR/summary.json)");
   c->add_flag("--lammps-data", *write_data, "also write the initial configuration as DIR/initial.data (LAMMPS)");
   c->add_flag("--quiet", *quiet, "no progress on stderr");
+  c->add_option("--box", *box, "cuboid LX,LY,LZ in units of --r-max (N from box and ν unless --particles is given; then the box keeps this shape)");
+  c->add_option("--periodic", *periodic, "xy: periodic along x and y, walls only at z0 and z1");
   c->add_option("--trace-ke", opt->trace_steps, "write Ekin after each of the first N steps to DIR/ke-trace.csv");
-  c->callback([opt, out, json_path, quiet, write_data] {
+  c->callback([c, opt, out, json_path, quiet, write_data, box, periodic] {
     const std::string dir = *out;
+    if (!box->empty()) {
+      std::array<double, 3> l{};
+      char tail = 0;
+      if (std::sscanf(box->c_str(), "%lf,%lf,%lf%c", &l[0], &l[1], &l[2], &tail) != 3)
+        throw InputError("--box: expected LX,LY,LZ (three numbers), got '" + *box + "'");
+      opt->box = l;
+      if (c->count("--particles") == 0) opt->particles = 0;  // from the box and ν
+    }
+    if (!periodic->empty()) {
+      if (*periodic != "xy") throw InputError("--periodic: only 'xy' is supported, got '" + *periodic + "'");
+      opt->periodic_xy = true;
+    }
     opt->failure_dump = dir + "/last-good.dump";
     opt->progress = !*quiet;
     // Options validated and the law resolved once; then unwritable output is reported before any
@@ -62,9 +79,10 @@ void add_dem_command(CLI::App& app) {
     dem::ProgressFn progress;
     if (!*quiet) progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     const dem::DemResult res = dem::make_packing(plan, progress);
-    for (int w = 0; w < 6; ++w)
+    // A periodic box has walls only at z0 and z1.
+    for (int w = opt->periodic_xy ? 4 : 0; w < 6; ++w)
       write_field_csv(dir + "/wall-" + dem::kWallNames[w] + ".csv", res.walls[w]);
-    auto meta = res.walls[0].provenance.parameters;
+    auto meta = res.walls[4].provenance.parameters;
     meta.erase("wall");
     meta.erase("wall_axes");
     meta["source"] = "dem";
@@ -83,7 +101,7 @@ void add_dem_command(CLI::App& app) {
     dem::write_vtk(dir + "/packing.vtk", res.packing);
     Json j = summary_head("dem");
     Json in;
-    in["particles"] = opt->particles;
+    in["particles"] = plan.opt.particles;
     in["volume_fraction"] = opt->volume_fraction;
     in["radius_ratio"] = opt->radius_ratio;
     in["r_max"] = opt->r_max;
@@ -98,6 +116,8 @@ void add_dem_command(CLI::App& app) {
     in["threads"] = opt->threads;
     in["epsilon"] = opt->epsilon;
     in["residual"] = opt->residual;
+    if (!box->empty()) in["box"] = {opt->box[0], opt->box[1], opt->box[2]};
+    if (opt->periodic_xy) in["periodic"] = "xy";
     j["inputs"] = in;
     j["results"] = dem::stats_to_json(res.stats);
     const auto& s = res.stats;
