@@ -83,7 +83,7 @@ std::map<std::string, std::string> packing_parameters(const Packing& p, double n
   double rmin = p.radii.minCoeff(), rmax = p.radii.maxCoeff();
   m["r_min_sample"] = fmt_g(rmin, 17);
   m["r_max_sample"] = fmt_g(rmax, 17);
-  if (p.box.periodic_xy) m["periodic"] = "xy";
+  if (p.box.periodic_xy) m["periodic_axes"] = "xy";  // "periodic" itself is the wall geometry's key
   m["box"] = fmt_g(p.box.lo.x(), 17) + " " + fmt_g(p.box.hi.x(), 17) + " " + fmt_g(p.box.lo.y(), 17) + " " +
              fmt_g(p.box.hi.y(), 17) + " " + fmt_g(p.box.lo.z(), 17) + " " + fmt_g(p.box.hi.z(), 17);
   return m;

@@ -2,8 +2,9 @@
 // studies call directly (the `granforce dem` command is a thin shell over make_packing).
 //
 // Protocol: N spheres with radii uniform in [r_max/ratio, r_max], density 1, on a cubic lattice at
-// low density with seeded random velocities, in a cube of six walls; compressed to the target
-// volume fraction ν by
+// low density with seeded random velocities, in a cube of six walls (or a cuboid of the shape
+// DemOptions::box, optionally periodic along x and y with walls only at z0 and z1); compressed to
+// the target volume fraction ν by
 //   growth   — the box is the final one, L³ = (4/3)π Σ r³ / ν, and the radii grow linearly from
 //              the lattice size to full size over `growth_steps` steps of damped MD;
 //   pressure — the particles have full size in a large box, and the walls move inward

@@ -65,6 +65,8 @@ RunPlan plan_run(const DemOptions& given) {
     for (double l : o.box)
       if (!(l > 0) || !std::isfinite(l)) bad("--box: LX,LY,LZ must be three lengths > 0 (units of --r-max)");
     if (o.protocol != "growth") bad("--box: only with --protocol growth");
+    if (o.periodic_xy && (o.box[0] < 7 || o.box[1] < 7))
+      bad("--box: a periodic length must be at least 7 r_max (three neighbour cells of 2 r_max + skin)");
     if (o.particles == 0 && std::isfinite(o.radius_ratio) && o.radius_ratio >= 1.0 && o.volume_fraction > 0 &&
         o.volume_fraction < 0.9)
       o.particles = particles_for_box(o);

@@ -127,6 +127,10 @@ TEST_CASE("Periodic slab: static, load only on z0 and z1, which balance, and per
     REQUIRE(r.walls[w].size() > 10);
     CHECK(r.walls[w].wall.periodic);
     CHECK(r.walls[w].forces.sum() == Approx(s.walls[w].force).epsilon(1e-12));
+    // The CSV carries "# periodic = true" and reads back as periodic.
+    std::istringstream back(csv_bytes(r.walls[w]));
+    CHECK(csv_bytes(r.walls[w]).find("# periodic = true\n") != std::string::npos);
+    CHECK(parse_field_csv(back, "slab").wall.periodic);
   }
   // Force balance along z as in check_static_packing: |F(z0) - F(z1)| <= 2 N residual <f>.
   CHECK(std::abs(s.walls[4].force - s.walls[5].force) <=

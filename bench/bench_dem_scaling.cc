@@ -1,0 +1,104 @@
+// DEM scaling bench (issue 11): steps and wall time to a static packing against N, and the
+// force-loop throughput with 1 and 2 threads, all in one run.
+//   build/bin/bench_dem_scaling [--scale] [--threads T] [--seed S]
+// Default sizes N = 8000, 20000, 100000; --scale adds 10^6. Scene: the `granforce dem` defaults
+// (cube, ratio 2, ν = 0.68, LSD, growth + FIRE). Goals read as ratios within this run:
+//   t(1e5)/t(8000) <= 20, steps(1e5) <= 2e4, steps growing no faster than ~N^(1/3),
+//   rate(2 threads) >= 2e7 particle-steps/s for N >= 1e5, efficiency rate2/(2 rate1) >= 0.8.
+// Throughput: 300 velocity-Verlet steps (with list rebuilds as they fall) on the static packing
+// of the largest N run, with thermal noise of 1e-3 r_max/t_c, for 1 and 2 threads.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "dem/contact_law_table.h"
+#include "dem/engine.h"
+#include "dem/integrators.h"
+#include "dem/make_packing.h"
+#include "src/rng.h"
+
+using namespace granforce;
+using namespace granforce::dem;
+
+namespace {
+
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// Particle-steps per second of `steps` MD steps on packing p with `threads` threads.
+double md_rate(const Packing& p, int threads, int steps, double dt) {
+  return with_law(p.law, [&](auto law, const auto& params) {
+    Engine<decltype(law)> e(p, params, 0.3 * p.radii.minCoeff(), threads);
+    e.template compute_forces<true>();
+    velocity_verlet_step(e, dt);  // warm-up
+    const double t0 = now_s();
+    for (int s = 0; s < steps; ++s) velocity_verlet_step(e, dt);
+    return static_cast<double>(steps) * static_cast<double>(p.size()) / (now_s() - t0);
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool scale = false;
+  int threads = 2;
+  std::uint64_t seed = 1;
+  for (int a = 1; a < argc; ++a) {
+    if (!std::strcmp(argv[a], "--scale"))
+      scale = true;
+    else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc)
+      threads = std::atoi(argv[++a]);
+    else if (!std::strcmp(argv[a], "--seed") && a + 1 < argc)
+      seed = std::strtoull(argv[++a], nullptr, 10);
+    else {
+      std::fprintf(stderr, "bench_dem_scaling: unknown argument '%s' (--scale, --threads T, --seed S)\n", argv[a]);
+      return 2;
+    }
+  }
+  std::vector<long> sizes = {8000, 20000, 100000};
+  if (scale) sizes.push_back(1000000);
+  std::printf("# bench_dem_scaling: cube, ratio 2, nu = 0.68, LSD, growth + FIRE, seed %llu, %d threads\n",
+              static_cast<unsigned long long>(seed), threads);
+  std::printf("%10s %10s %10s %12s %14s %10s %12s\n", "N", "steps", "seconds", "steps/N^1/3", "part-steps/s", "Ekin/Epot",
+              "residual");
+  std::vector<double> times, steps;
+  Packing last;
+  double dt_last = 0;
+  for (long n : sizes) {
+    DemOptions o;
+    o.particles = n;
+    o.seed = seed;
+    o.threads = threads;
+    const double t0 = now_s();
+    const DemResult r = make_packing(o);
+    const double t = now_s() - t0;
+    times.push_back(t);
+    steps.push_back(static_cast<double>(r.stats.steps));
+    std::printf("%10ld %10ld %10.2f %12.1f %14.3g %10.2g %12.2g\n", n, r.stats.steps, t,
+                static_cast<double>(r.stats.steps) / std::cbrt(static_cast<double>(n)),
+                r.stats.particle_steps_per_second, r.stats.ekin_over_epot, r.stats.force_balance_residual);
+    std::fflush(stdout);
+    last = r.packing;
+    dt_last = r.stats.dt;
+  }
+  const double ratio = times[2] / times[0];
+  std::printf("t(1e5)/t(8000) = %.2f (goal <= 20): %s\n", ratio, ratio <= 20 ? "met" : "NOT met");
+  std::printf("steps(1e5) = %.0f (goal <= 20000): %s\n", steps[2], steps[2] <= 20000 ? "met" : "NOT met");
+  const double expo = std::log(steps.back() / steps[0]) / std::log(static_cast<double>(sizes.back()) / sizes[0]);
+  std::printf("steps ~ N^%.2f from 8000 to %ld (goal <= ~0.33): %s\n", expo, sizes.back(), expo <= 0.4 ? "met" : "NOT met");
+
+  // Throughput on the last static packing, thermalised a little so that lists get rebuilt.
+  Rng rng = make_stream(seed, 7);
+  const double v0 = 1e-3 * last.radii.maxCoeff() / (50 * dt_last);
+  for (Eigen::Index i = 0; i < last.size(); ++i)
+    last.velocities.col(i) << v0 * (uniform01(rng) - 0.5), v0 * (uniform01(rng) - 0.5), v0 * (uniform01(rng) - 0.5);
+  const double r1 = md_rate(last, 1, 300, dt_last), r2 = md_rate(last, 2, 300, dt_last);
+  std::printf("MD throughput at N = %ld: 1 thread %.3g, 2 threads %.3g particle-steps/s (goal >= 2e7), efficiency %.2f (goal >= 0.8)\n",
+              static_cast<long>(last.size()), r1, r2, r2 / (2 * r1));
+  return 0;
+}
