@@ -1,9 +1,11 @@
 // `granforce dem`: a static frictionless polydisperse packing in a walled cube and its six wall
 // force fields (dem/make_packing.h has the protocol).
+#include <array>
 #include <cstdio>
 #include <memory>
 #include <ostream>
 
+#include "dem/contact_law_table.h"
 #include "dem/make_packing.h"
 #include "dem/output.h"
 #include "src/atomic_file.h"
@@ -20,12 +22,14 @@ void add_dem_command(CLI::App& app) {
   auto json_path = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
   auto write_data = std::make_shared<bool>(false);
+  auto box = std::make_shared<std::string>();
+  auto periodic = std::make_shared<std::string>();
   CLI::App* c = app.add_subcommand("dem", "Make a static frictionless packing in a walled cube and its six wall force fields");
   c->add_option("--particles", opt->particles, "number of spheres N")->capture_default_str();
   c->add_option("--volume-fraction", opt->volume_fraction, "target volume fraction ν in (0, 0.9)")->capture_default_str();
   c->add_option("--radius-ratio", opt->radius_ratio, "r_max / r_min (radii uniform in [r_min, r_max])")->capture_default_str();
   c->add_option("--r-max", opt->r_max, "largest radius")->capture_default_str();
-  c->add_option("--law", opt->law.law, "contact law: lsd | hertz | hysteretic")->capture_default_str();
+  c->add_option("--law", opt->law.law, "contact law: " + dem::law_names(" | "))->capture_default_str();
   c->add_option("--kn", opt->law.k, "stiffness k (hysteretic: loading k1)")->capture_default_str();
   c->add_option("--k2", opt->law.k2, "hysteretic unloading stiffness")->capture_default_str();
   c->add_option("--gamma", opt->law.gamma, "damping coefficient; < 0: from --restitution for the smallest pair")->capture_default_str();
@@ -41,28 +45,44 @@ void add_dem_command(CLI::App& app) {
   c->add_option("--dt-fraction", opt->dt_fraction, "default dt = t_c / this")->capture_default_str();
   c->add_flag("--allow-unstable", opt->allow_unstable, "accept a timestep past the stability limit");
   c->add_option("--skin", opt->skin, "Verlet skin (default 0.3 r_min)");
-  c->add_option("--growth-steps", opt->growth_steps, "growth protocol: steps of growth (default 20000 md, 2500 fire)");
+  c->add_option("--growth-steps", opt->growth_steps, "growth protocol: steps of growth (default 2500 fire, 20000 md, times (ratio/2)^1.5 beyond ratio 2)");
   c->add_option("--wall-speed", opt->wall_speed, "pressure protocol: wall speed (default 0.05 r_max/t_c)");
   c->add_option("--max-steps", opt->max_steps, "give up after this many steps")->capture_default_str();
   c->add_option("--out", *out, "output directory")->required();
   c->add_option("--json", *json_path, "summary path (default DIR/summary.json)");
   c->add_flag("--lammps-data", *write_data, "also write the initial configuration as DIR/initial.data (LAMMPS)");
   c->add_flag("--quiet", *quiet, "no progress on stderr");
+  c->add_option("--box", *box, "cuboid LX,LY,LZ in units of --r-max (N from box and ν unless --particles is given; then the box keeps this shape)");
+  c->add_option("--periodic", *periodic, "xy: periodic along x and y, walls only at z0 and z1");
   c->add_option("--trace-ke", opt->trace_steps, "write Ekin after each of the first N steps to DIR/ke-trace.csv");
-  c->callback([opt, out, json_path, quiet, write_data] {
-    dem::validate_options(*opt);
-    // Unwritable output is reported before any work starts.
-    dem::prepare_output_directory(*out);
+  c->callback([c, opt, out, json_path, quiet, write_data, box, periodic] {
     const std::string dir = *out;
-    if (*write_data) dem::write_lammps_data(dir + "/initial.data", dem::initial_packing(*opt));
+    if (!box->empty()) {
+      std::array<double, 3> l{};
+      char tail = 0;
+      if (std::sscanf(box->c_str(), "%lf,%lf,%lf%c", &l[0], &l[1], &l[2], &tail) != 3)
+        throw InputError("--box: expected LX,LY,LZ (three numbers), got '" + *box + "'");
+      opt->box = l;
+      if (c->count("--particles") == 0) opt->particles = 0;  // from the box and ν
+    }
+    if (!periodic->empty()) {
+      if (*periodic != "xy") throw InputError("--periodic: only 'xy' is supported, got '" + *periodic + "'");
+      opt->periodic_xy = true;
+    }
     opt->failure_dump = dir + "/last-good.dump";
     opt->progress = !*quiet;
+    // Options validated and the law resolved once; then unwritable output is reported before any
+    // work starts.
+    const dem::RunPlan plan = dem::plan_run(*opt);
+    dem::prepare_output_directory(dir);
+    if (*write_data) dem::write_lammps_data(dir + "/initial.data", dem::initial_packing(plan));
     dem::ProgressFn progress;
     if (!*quiet) progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-    const dem::DemResult res = dem::make_packing(*opt, progress);
-    for (int w = 0; w < 6; ++w)
+    const dem::DemResult res = dem::make_packing(plan, progress);
+    // A periodic box has walls only at z0 and z1.
+    for (int w = opt->periodic_xy ? 4 : 0; w < 6; ++w)
       write_field_csv(dir + "/wall-" + dem::kWallNames[w] + ".csv", res.walls[w]);
-    auto meta = res.walls[0].provenance.parameters;
+    auto meta = res.walls[4].provenance.parameters;
     meta.erase("wall");
     meta.erase("wall_axes");
     meta["source"] = "dem";
@@ -81,13 +101,12 @@ void add_dem_command(CLI::App& app) {
     dem::write_vtk(dir + "/packing.vtk", res.packing);
     Json j = summary_head("dem");
     Json in;
-    in["particles"] = opt->particles;
+    in["particles"] = plan.opt.particles;
     in["volume_fraction"] = opt->volume_fraction;
     in["radius_ratio"] = opt->radius_ratio;
     in["r_max"] = opt->r_max;
     in["law"] = res.packing.law.law;
-    in["kn"] = res.packing.law.k;
-    if (res.packing.law.law == "hysteretic") in["k2"] = res.packing.law.k2;
+    for (const dem::LawParam& q : plan.row->params(res.packing.law)) in[q.input] = q.value;
     in["gamma"] = res.packing.law.gamma;
     in["restitution"] = opt->law.restitution;
     in["protocol"] = opt->protocol;
@@ -97,6 +116,8 @@ void add_dem_command(CLI::App& app) {
     in["threads"] = opt->threads;
     in["epsilon"] = opt->epsilon;
     in["residual"] = opt->residual;
+    if (!box->empty()) in["box"] = {opt->box[0], opt->box[1], opt->box[2]};
+    if (opt->periodic_xy) in["periodic"] = "xy";
     j["inputs"] = in;
     j["results"] = dem::stats_to_json(res.stats);
     const auto& s = res.stats;
