@@ -8,6 +8,7 @@
 #include "dem/output.h"
 #include "src/atomic_file.h"
 #include "src/cli/commands.h"
+#include "src/cli/dem_options.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/json_summary.h"
@@ -21,29 +22,10 @@ void add_dem_command(CLI::App& app) {
   auto quiet = std::make_shared<bool>(false);
   auto write_data = std::make_shared<bool>(false);
   CLI::App* c = app.add_subcommand("dem", "Make a static frictionless packing in a walled cube and its six wall force fields");
-  c->add_option("--particles", opt->particles, "number of spheres N")->capture_default_str();
-  c->add_option("--volume-fraction", opt->volume_fraction, "target volume fraction ν in (0, 0.9)")->capture_default_str();
-  c->add_option("--radius-ratio", opt->radius_ratio, "r_max / r_min (radii uniform in [r_min, r_max])")->capture_default_str();
-  c->add_option("--r-max", opt->r_max, "largest radius")->capture_default_str();
-  c->add_option("--law", opt->law.law, "contact law: lsd | hertz | hysteretic")->capture_default_str();
-  c->add_option("--kn", opt->law.k, "stiffness k (hysteretic: loading k1)")->capture_default_str();
-  c->add_option("--k2", opt->law.k2, "hysteretic unloading stiffness")->capture_default_str();
-  c->add_option("--gamma", opt->law.gamma, "damping coefficient; < 0: from --restitution for the smallest pair")->capture_default_str();
-  c->add_option("--restitution", opt->law.restitution, "restitution coefficient of the smallest pair")->capture_default_str();
-  c->add_option("--protocol", opt->protocol, "compression: growth | pressure")->capture_default_str();
-  c->add_option("--pressure", opt->pressure, "pressure protocol: servo target pressure (0: move walls to L(ν))")->capture_default_str();
+  add_scene_options(c, *opt);
   c->add_option("--relax", opt->relax, "relaxation: md (damped velocity Verlet) | fire (FIRE 2.0)")->capture_default_str();
-  c->add_option("--seed", opt->seed, "master seed")->capture_default_str();
   c->add_option("--threads", opt->threads, "OpenMP threads")->capture_default_str();
-  c->add_option("--epsilon", opt->epsilon, "static when Ekin/Epot <= epsilon")->capture_default_str();
   c->add_option("--residual", opt->residual, "FIRE: also force-balance residual <= this (0: off)")->capture_default_str();
-  c->add_option("--dt", opt->dt, "timestep (default t_c/50 of the smallest pair)");
-  c->add_option("--dt-fraction", opt->dt_fraction, "default dt = t_c / this")->capture_default_str();
-  c->add_flag("--allow-unstable", opt->allow_unstable, "accept a timestep past the stability limit");
-  c->add_option("--skin", opt->skin, "Verlet skin (default 0.3 r_min)");
-  c->add_option("--growth-steps", opt->growth_steps, "growth protocol: steps of growth (default 20000 md, 2500 fire)");
-  c->add_option("--wall-speed", opt->wall_speed, "pressure protocol: wall speed (default 0.05 r_max/t_c)");
-  c->add_option("--max-steps", opt->max_steps, "give up after this many steps")->capture_default_str();
   c->add_option("--out", *out, "output directory")->required();
   c->add_option("--json", *json_path, "summary path (default DIR/summary.json)");
   c->add_flag("--lammps-data", *write_data, "also write the initial configuration as DIR/initial.data (LAMMPS)");

@@ -11,6 +11,7 @@ void add_analyze_command(CLI::App& app);
 void add_design_cell_command(CLI::App& app);
 void add_dem_command(CLI::App& app);
 void add_import_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 void add_pdf_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
 void add_fit_command(CLI::App& app);

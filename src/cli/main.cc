@@ -15,6 +15,7 @@ const std::vector<Adder> kCommands = {
     granforce::cli::add_design_cell_command,
     granforce::cli::add_dem_command,
     granforce::cli::add_import_command,
+    granforce::cli::add_export_command,
     granforce::cli::add_pdf_command,
     granforce::cli::add_generate_command,
     granforce::cli::add_fit_command,
