@@ -8,7 +8,7 @@ file(GLOB GRANFORCE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c
 foreach(src ${GRANFORCE_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} $<TARGET_OBJECTS:granforce_catch_main>)
-  if(name MATCHES "^test_(dem|import)")
+  if(name MATCHES "^test_(dem|import_lammps|import_engines)")
     target_link_libraries(${name} PRIVATE granforce_dem granforce_core Catch2::Catch2)
   elseif(name MATCHES "^test_fit" AND TARGET granforce_fit)
     target_link_libraries(${name} PRIVATE granforce_fit granforce_models granforce_core Catch2::Catch2)
@@ -18,4 +18,12 @@ foreach(src ${GRANFORCE_TESTS})
   target_compile_definitions(${name} PRIVATE GRANFORCE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     GRANFORCE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   catch_discover_tests(${name})
+endforeach()
+
+# End-to-end tests against the engines themselves (tests/engines/*.sh): Debian's lammps and
+# liggghts, installed by .ci/run; without the engine binary a test prints why and is skipped.
+foreach(t lammps_wall_forces liggghts_wall_forces lammps_export_roundtrip)
+  add_test(NAME engine_${t}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/${t}.sh $<TARGET_FILE:granforce> ${CMAKE_BINARY_DIR}/engine-tests/${t})
+  set_tests_properties(engine_${t} PROPERTIES SKIP_RETURN_CODE 77 PROCESSORS 2 LABELS engine)
 endforeach()
