@@ -107,8 +107,11 @@ std::string lammps_deck(const Scene& s) {
     d << "variable load" << kWallNames[k] << " equal " << ((k & 1) ? "-" : "") << "c_load" << kWallNames[k] << "\n";
   d << "thermo_style custom step c_ke v_epot v_ratio v_loadx0 v_loadx1 v_loady0 v_loady1 v_loadz0 v_loadz1\n"
     << "thermo_modify norm no format float %.17g\n"
-    << "dump final all custom 1 " << s.dump << " id type radius x y z vx vy vz";
-  for (int k = 0; k < 6; ++k) d << " f_w" << kWallNames[k] << "[*]";
+    << "dump final all custom 1 " << s.dump << " id type radius x y z";
+  // Columns 1-4 of each wall's contact array are what the import reads (flag, force), 24 of a
+  // row's 30 values: at N = 10^7 the dump is about 30 · 24 bytes per particle.
+  for (int k = 0; k < 6; ++k)
+    for (int c = 1; c <= 4; ++c) d << " f_w" << kWallNames[k] << '[' << c << ']';
   d << "\ndump_modify final format float %.17g\nrun 0\nundump final\n"
     << "print 'granforce: wall loads x0 ${loadx0} x1 ${loadx1} y0 ${loady0} y1 ${loady1} z0 ${loadz0} z1 ${loadz1}'\n";
   return d.str();

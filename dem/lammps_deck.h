@@ -7,7 +7,7 @@
 //   pair            pair_style granular, hooke k γ, damping velocity, tangential linear_nohistory 0 0
 //   walls           one `fix wall/gran` (growth: static planes) or `fix wall/gran/region` (pressure:
 //                   planes moving inward at granforce's wall speed until the box of ν) per wall, the
-//                   same law, with `contacts`, so final.dump carries f_wX[1..8] of each wall
+//                   same law, with `contacts`, so final.dump carries f_wX[1..4] of each wall
 //   growth          fix adapt atom diameter: radii scale from (lattice_fraction/ν)^(1/3) to 1
 //                   linearly over growth_steps, masses kept (granforce's growth keeps them too)
 //   static          every 100 steps Ekin/Epot <= ε; LAMMPS's granular styles tally no energy, so

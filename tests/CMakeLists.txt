@@ -8,7 +8,7 @@ file(GLOB GRANFORCE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c
 foreach(src ${GRANFORCE_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} $<TARGET_OBJECTS:granforce_catch_main>)
-  if(name MATCHES "^test_(dem|import_lammps|import_engines)")
+  if(name MATCHES "^test_(dem|import_lammps|import_engines|export)")
     target_link_libraries(${name} PRIVATE granforce_dem granforce_core Catch2::Catch2)
   elseif(name MATCHES "^test_fit" AND TARGET granforce_fit)
     target_link_libraries(${name} PRIVATE granforce_fit granforce_models granforce_core Catch2::Catch2)

@@ -186,7 +186,7 @@ void add_liggghts(CLI::App* imp) {
       "Six wall fields from a LIGGGHTS atom dump, with LIGGGHTS's own wall forces from a local dump of\n"
       "`compute wc all wall/gran/local id force` over mesh walls (one `fix mesh/surface/stress` per wall, all in one\n"
       "`fix wall/gran ... mesh n_meshes 6 meshes ...`), dumped by `dump wd all local N walls.dump c_wc[1] ... c_wc[6]`\n"
-      "with `dump_modify wd format float %.17g`. --wall-meshes maps walls to mesh indices (their place in the wall/gran\n"
+      "with `dump_modify wd format \"%.17g %.17g %.17g %.17g %.17g %.17g\"`. --wall-meshes maps walls to mesh indices (their place in the wall/gran\n"
       "fix, from 0). Without --wall-contacts the forces are rebuilt as k·δ (--kn), and the provenance says so.");
   c->add_option("DUMP", a->dump, "LIGGGHTS atom dump (id, x, y, z, radius|diameter columns)")->required();
   c->add_option("--wall-contacts", a->contacts, "local dump of compute wall/gran/local (ENTRIES)");
