@@ -10,7 +10,10 @@
 // in the compute's documented order (pos 6, vel 6, id 3, force 3, force_normal 3,
 // force_tangential 3, torque 3, contactArea 1, heatFlux 1, contactPoint 3); `layout` names the
 // keywords the run used. The engine's own total per wall is the mesh/surface/stress fix's global
-// vector f_wx0[1..3] (force on the mesh).
+// vector f_wx0[1..3] (force on the mesh). The compute evaluates the contacts again at dump time,
+// after the step's second velocity half-kick, and a run's setup counts the mesh forces twice; the
+// dumps agree with the mesh forces on a step taken at rest (velocities zeroed, particle forces held
+// at zero: tests/engines/liggghts_wall_forces.sh).
 #pragma once
 
 #include <array>

@@ -187,7 +187,10 @@ void add_liggghts(CLI::App* imp) {
       "`compute wc all wall/gran/local id force` over mesh walls (one `fix mesh/surface/stress` per wall, all in one\n"
       "`fix wall/gran ... mesh n_meshes 6 meshes ...`), dumped by `dump wd all local N walls.dump c_wc[1] ... c_wc[6]`\n"
       "with `dump_modify wd format \"%.17g %.17g %.17g %.17g %.17g %.17g\"`. --wall-meshes maps walls to mesh indices (their place in the wall/gran\n"
-      "fix, from 0). Without --wall-contacts the forces are rebuilt as k·δ (--kn), and the provenance says so.");
+      "fix, from 0). LIGGGHTS evaluates these contacts again when it dumps them, after the step moved the velocities on:\n"
+      "for them to be the forces of the dumped state, write both dumps on a step taken at rest (`velocity all set 0 0 0`,\n"
+      "`fix freeze all setforce 0 0 0`, `run 0`, then the dumps and `run 1`). Without --wall-contacts the forces are rebuilt\n"
+      "as k·δ (--kn), and the provenance says so.");
   c->add_option("DUMP", a->dump, "LIGGGHTS atom dump (id, x, y, z, radius|diameter columns)")->required();
   c->add_option("--wall-contacts", a->contacts, "local dump of compute wall/gran/local (ENTRIES)");
   c->add_option("--wall-meshes", a->meshes, "wall=mesh index map")->capture_default_str();
