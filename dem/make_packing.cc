@@ -340,6 +340,7 @@ class Runner {
         const double s = s0 + (1.0 - s0) * static_cast<double>(g) / static_cast<double>(G);
         md_step(dt, [&] { set_scale(s); });
         after_step("growth", g, G, false);
+        if (steps_ >= opt_.max_steps) fail("growth did not finish within --max-steps " + std::to_string(opt_.max_steps));
       }
       set_scale(1.0);
     } else {
@@ -681,6 +682,8 @@ void validate_options(const DemOptions& o) {
   if (o.lattice_fraction >= o.volume_fraction) bad("--volume-fraction: must exceed the initial lattice fraction " + fmt_g(o.lattice_fraction));
   if (o.pressure < 0) bad("--pressure: must be >= 0");
   if (o.max_steps < 1) bad("--max-steps: must be >= 1");
+  if (o.protocol == "growth" && o.growth_steps > o.max_steps)
+    bad("--growth-steps " + std::to_string(o.growth_steps) + ": more than --max-steps " + std::to_string(o.max_steps));
   const double r_min = o.r_max / o.radius_ratio;
   const LawSpec law = resolve_law(o.law, r_min, o.density);
   const Timestep ts = timestep_for(law, r_min, o.density, o.dt, o.dt_fraction);

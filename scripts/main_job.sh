@@ -15,10 +15,11 @@ mkdir -p "$OUT"
 start=$(date +%s)
 
 echo "== 1/4 DEM packing (N = 8000, nu = 0.68, LSD, FIRE) and the paper's figures (H2)" >&2
-# H2 makes (or reuses) the packing in $OUT/packings/dem-N8000-nu0.680-lsd-fire-s$SEED/, the files
-# `granforce dem` writes, and draws Figs. 1, 5-8 with its verdicts.
+# H2 makes (or reuses) the packing in $OUT/packings/<packing_tag>/, the files `granforce dem`
+# writes (dump and VTK included), and draws Figs. 1, 5-8 with its verdicts.
 $B/h2_dem_anomaly --cache "$OUT/packings" --seed "$SEED" --threads "$THREADS" --out "$OUT/h2"
-DEM="$OUT/packings/dem-N8000-nu0.680-lsd-fire-s$SEED"
+# h2 names the directory it used (dem/packing_dir.h packing_tag); nothing here rebuilds the name.
+DEM=$(cat "$OUT/h2/packing-dir.txt")
 [ -f "$DEM/wall-z1.csv" ] || { echo "main job: no DEM walls in $DEM" >&2; exit 1; }
 echo "== 2/4 every source on the DEM walls, both estimators (H3)" >&2
 $B/h3_surrogates --from "$DEM" --seed "$SEED" --out "$OUT/h3"

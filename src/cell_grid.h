@@ -8,14 +8,19 @@
 #include <cmath>
 #include <vector>
 
+#include "src/resource_guard.h"
+
 namespace granforce {
 
 class CellGrid {
  public:
   CellGrid(const Eigen::Matrix2Xd& points, double lx, double ly, double cell) : pts_(&points) {
     cell_ = std::max(cell, 1e-12);
-    nx_ = std::max(1, static_cast<int>(std::ceil(lx / cell_)));
-    ny_ = std::max(1, static_cast<int>(std::ceil(ly / cell_)));
+    const double bins_x = std::ceil(lx / cell_), bins_y = std::ceil(ly / cell_);
+    require_memory(bins_x * bins_y * 4, "a wall of " + std::to_string(lx) + " x " + std::to_string(ly) +
+                                            " (in r_max): its contact grid");
+    nx_ = std::max(1, static_cast<int>(checked_count(bins_x, 2e9, "the wall's contact grid along x")));
+    ny_ = std::max(1, static_cast<int>(checked_count(bins_y, 2e9, "the wall's contact grid along y")));
     start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
     const auto n = points.cols();
     std::vector<int> bin(static_cast<size_t>(n));

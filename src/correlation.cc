@@ -1,5 +1,7 @@
 #include "src/correlation.h"
 
+#include "src/resource_guard.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -15,7 +17,10 @@ std::vector<CorrelationBin> correlation_function(const std::vector<WallForceFiel
                                                  const CorrelationOptions& opt) {
   if (!(opt.corr_bin > 0)) throw InputError("--corr-bin must be > 0");
   if (!(opt.corr_max > opt.corr_bin)) throw InputError("--corr-max must exceed --corr-bin");
-  const int bins = static_cast<int>(std::floor(opt.corr_max / opt.corr_bin + 1e-9));
+  const int bins = static_cast<int>(checked_count(std::floor(opt.corr_max / opt.corr_bin + 1e-9), 1e6,
+                                                  "--corr-max / --corr-bin: the correlation function"));
+  require_memory(static_cast<double>(bins) * 32 * static_cast<double>(walls.empty() ? 0 : walls[0].size()),
+                 "--corr-bin: the correlation function's per-centre sums");
   struct Part {
     double a = 0, b = 0, d = 0, n = 0;
   };

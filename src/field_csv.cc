@@ -19,6 +19,14 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+// A token as quoted in messages: at most 40 characters, so a megabyte of junk is not echoed.
+std::string quoted(const std::string& t) {
+  std::string q = "'";
+  if (t.size() <= 40) return q.append(t).append("'");
+  q.append(t, 0, 40).append("...' (").append(std::to_string(t.size())).append(" characters)");
+  return q;
+}
+
 // Strict: the whole token must be a finite number.
 double parse_number(const std::string& token, const std::string& where, const char* what) {
   const std::string t = trim(token);
@@ -29,8 +37,8 @@ double parse_number(const std::string& token, const std::string& where, const ch
   if (*first == '+') ++first;
   auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc() || ptr != last)
-    throw InputError(where + ": " + what + " '" + t + "' is not a number");
-  if (!std::isfinite(v)) throw InputError(where + ": " + what + " is " + t + " (must be finite)");
+    throw InputError(where + ": " + what + " " + quoted(t) + " is not a number");
+  if (!std::isfinite(v)) throw InputError(where + ": " + what + " is " + quoted(t) + " (must be finite)");
   return v;
 }
 
@@ -45,15 +53,23 @@ std::string fmt(double v) {
 WallForceField parse_field_csv(std::istream& in, const std::string& name) {
   WallForceField f;
   std::map<std::string, std::string> meta;
+  std::map<std::string, long> meta_line;
   std::string line;
   long lineno = 0;
+  bool last_line_ended = true;
   bool header_seen = false;
-  double lx = 0, ly = 0;  // known once the header is reached
+  double lx = 0, ly = 0, r_max = 0;  // known once the header is reached
   std::vector<double> xs, ys, rs, fs;
   auto at = [&](long l) { return name + ":" + std::to_string(l); };
 
   while (std::getline(in, line)) {
     ++lineno;
+    last_line_ended = !in.eof();
+    if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
+      throw InputError(at(1) + ": the file starts with a UTF-8 byte-order mark (BOM); save it without one");
+    if (const auto cr = line.find('\r'); cr != std::string::npos && cr + 1 < line.size())
+      throw InputError(at(lineno) + ": a carriage return inside a line: the file has CR-only (old Mac) line "
+                                    "endings; convert them to LF or CRLF");
     const std::string t = trim(line);
     if (t.empty()) continue;
     if (t[0] == '#') {
@@ -63,7 +79,11 @@ WallForceField parse_field_csv(std::istream& in, const std::string& name) {
       const std::string key = trim(t.substr(1, eq - 1));
       const std::string value = trim(t.substr(eq + 1));
       if (key.empty()) throw InputError(at(lineno) + ": metadata line has no key");
+      if (meta.count(key))
+        throw InputError(at(lineno) + ": metadata key '" + key + "' given twice (first on line " +
+                         std::to_string(meta_line[key]) + ")");
       meta[key] = value;
+      meta_line[key] = lineno;
       continue;
     }
     if (!header_seen) {
@@ -71,12 +91,16 @@ WallForceField parse_field_csv(std::istream& in, const std::string& name) {
       for (char c : t)
         if (c != ' ') h += c;
       if (h != "x,y,radius,force")
-        throw InputError(at(lineno) + ": expected header 'x,y,radius,force', found '" + t + "'");
+        throw InputError(at(lineno) + ": expected header 'x,y,radius,force', found " + quoted(t));
       header_seen = true;
       for (const char* k : {"lx", "ly", "r_max"})
         if (!meta.count(k)) throw InputError(name + ": missing metadata '# " + std::string(k) + " = ...'");
       lx = parse_number(meta["lx"], name + ": metadata", "lx");
       ly = parse_number(meta["ly"], name + ": metadata", "ly");
+      r_max = parse_number(meta["r_max"], name + ": metadata", "r_max");
+      for (const auto& [k, v] : {std::pair{"lx", lx}, std::pair{"ly", ly}, std::pair{"r_max", r_max}})
+        if (!(v > 0))
+          throw InputError(at(meta_line[k]) + ": metadata " + k + " = " + meta[k] + " (must be > 0)");
       continue;
     }
     std::vector<std::string> fields;
@@ -90,8 +114,11 @@ WallForceField parse_field_csv(std::istream& in, const std::string& name) {
     const double y = parse_number(fields[1], at(lineno), "y");
     const double r = parse_number(fields[2], at(lineno), "radius");
     const double fo = parse_number(fields[3], at(lineno), "force");
-    if (r < 0) throw InputError(at(lineno) + ": negative radius " + fields[2]);
-    if (fo < 0) throw InputError(at(lineno) + ": negative force " + fields[3]);
+    if (r < 0) throw InputError(at(lineno) + ": negative radius " + trim(fields[2]));
+    // Radii are at most r_max, the unit the analysers measure cells in (1e-9: rounding slack).
+    if (r > r_max * (1 + 1e-9))
+      throw InputError(at(lineno) + ": radius " + trim(fields[2]) + " exceeds r_max = " + meta["r_max"]);
+    if (fo < 0) throw InputError(at(lineno) + ": negative force " + trim(fields[3]));
     xs.push_back(x);
     ys.push_back(y);
     rs.push_back(r);
@@ -106,6 +133,19 @@ WallForceField parse_field_csv(std::istream& in, const std::string& name) {
     throw InputError(name + ": no header line 'x,y,radius,force'");
   }
   if (fs.empty()) throw InputError(name + ": empty field (header but no contacts)");
+  if (meta.count("contacts")) {
+    const std::string& s = meta["contacts"];
+    std::size_t n = 0;
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
+    if (ec != std::errc() || p != s.data() + s.size())
+      throw InputError(at(meta_line["contacts"]) + ": metadata contacts = " + quoted(s) + " is not a count");
+    if (n != fs.size())
+      throw InputError(name + ": metadata says " + s + " contacts (line " + std::to_string(meta_line["contacts"]) +
+                       ") but the table has " + std::to_string(fs.size()) + " rows (truncated?)");
+    if (!last_line_ended)
+      throw InputError(at(lineno) + ": the last row has no line end (the file was cut short?)");
+    meta.erase("contacts");
+  }
 
   f.wall.lx = parse_number(meta["lx"], name + ": metadata", "lx");
   f.wall.ly = parse_number(meta["ly"], name + ": metadata", "ly");
@@ -163,8 +203,9 @@ void format_field_csv(std::ostream& out, const WallForceField& f) {
   out << "# source = " << f.provenance.source << "\n";
   out << "# seed = " << f.provenance.seed << "\n";
   out << "# granforce_version = " << GRANFORCE_VERSION << "\n";
+  out << "# contacts = " << f.size() << "\n";  // readers check the row count against it
   for (const auto& [k, v] : f.provenance.parameters)
-    if (k != "granforce_version") out << "# " << k << " = " << v << "\n";
+    if (k != "granforce_version" && k != "contacts") out << "# " << k << " = " << v << "\n";
   out << "x,y,radius,force\n";
   for (Eigen::Index i = 0; i < f.size(); ++i)
     out << fmt(f.positions(0, i)) << ',' << fmt(f.positions(1, i)) << ',' << fmt(f.radii[i]) << ','

@@ -24,6 +24,7 @@
 #include "models/source_comparison.h"
 #include "models/study_walls.h"
 #include "src/atomic_file.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/figures.h"
 #include "src/study_report.h"
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   double scale = 1, alpha = 0, r_min = 2;
   std::vector<double> sizes = {40, 80}, r_maxes = {6, 10, 13};
   app.add_option("--out", out, "output directory")->capture_default_str();
-  app.add_option("--seed", seed, "master seed")->capture_default_str();
+  app.add_option("--seed", seed, "master seed")->capture_default_str()->check(granforce::cli::seed_check());
   app.add_option("--threads", threads, "OpenMP threads (0: default)")->capture_default_str();
   app.add_option("--scale", scale, "multiplies walls, realisations and bootstrap resamples")->capture_default_str();
   app.add_option("--walls", walls_per_size, "RSA walls per wall size")->capture_default_str();

@@ -23,6 +23,7 @@
 
 #include "models/source_comparison.h"
 #include "src/atomic_file.h"
+#include "src/cli/options.h"
 #include "src/correlation.h"
 #include "src/errors.h"
 #include "src/exponent_scan.h"
@@ -89,8 +90,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
   app.add_option("--from", from, "existing packing directory (wall-*.csv, summary.json) for the main packing");
-  app.add_option("--seed", seed, "DEM and bootstrap seed")->capture_default_str();
-  app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "DEM and bootstrap seed")->capture_default_str()->check(granforce::cli::seed_check());
+  app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(granforce::cli::at_least(1));
   app.add_option("--particles", particles, "N of the main packing (default 8000; 20000 with --scale)");
   app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();
   app.add_option("--large", large, "N of the second packing (default 20000; 50000 with --scale; 0: none)");
@@ -111,6 +112,9 @@ int main(int argc, char** argv) {
     o.threads = threads;
     const auto main_packing = from.empty() ? studies::study_packing(cache, o) : studies::load_packing_dir(from);
     if (!from.empty()) particles = main_packing.particles;  // for labels
+    // Where the packing is, for scripts (scripts/main_job.sh): the name comes from packing_tag alone.
+    write_atomically((std::filesystem::path(out) / "packing-dir.txt").string(),
+                     [&](std::ostream& f) { f << main_packing.dir << "\n"; });
     const auto& walls = main_packing.walls;
     const double length = mean_wall_length(walls);
     report.parameters() = {{"seed", seed},           {"threads", threads},   {"particles", particles},

@@ -5,7 +5,8 @@
 //   1. A static DEM packing (dem/make_packing.h): N = 8000 frictionless spheres, radii uniform in
 //      [0.5, 1], ν = 0.68, LSD (k = 1e5, e = 0.5 for the smallest pair), growth protocol, FIRE to
 //      Ekin/Epot <= 1e-7 — or the walls of an existing `granforce dem` directory (--from DIR).
-//      Its six wall fields are written to OUT/dem/wall-*.csv and reused when the parameters match.
+//      The packing goes to the studies' cache OUT/packings/dem-*/ and is reused when complete and made
+//      with the same options (studies/support/study_packings.h).
 //   2. Every source of models/source_comparison.h standard_sources() on those six walls,
 //      `--realisations` fields per wall: iid uniform and q-model, shuffle, fixed-sum, GRF matched
 //      to each wall's C(r) with its empirical marginal, exponential GRF (l = 2, 6), hyperuniform
@@ -21,49 +22,25 @@
 #include "dem/output.h"
 #include "models/source_comparison.h"
 #include "src/atomic_file.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/figures.h"
 #include "src/study_report.h"
+#include "studies/support/study_packings.h"
 
 using namespace granforce;
 namespace fs = std::filesystem;
 
 namespace {
 
-const char* kWalls[6] = {"x0", "x1", "y0", "y1", "z0", "z1"};
-
-// The DEM walls: from --from DIR, the cache in OUT/dem, or a new packing.
+// The DEM walls: from --from DIR (a complete packing directory), or the studies' packing cache
+// in OUT/packings (studies/support/study_packings.h), made there if absent.
 std::vector<std::string> dem_walls(const std::string& from, const std::string& out, const dem::DemOptions& opt) {
-  std::string dir = from.empty() ? (fs::path(out) / "dem").string() : from;
-  const std::string key = (fs::path(dir) / "h3-key.txt").string();
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "N=%ld nu=%.6g ratio=%.6g law=%s seed=%llu relax=%s", opt.particles,
-                opt.volume_fraction, opt.radius_ratio, opt.law.law.c_str(),
-                static_cast<unsigned long long>(opt.seed), opt.relax.c_str());
-  std::vector<std::string> files;
-  for (const char* w : kWalls) files.push_back((fs::path(dir) / ("wall-" + std::string(w) + ".csv")).string());
-  bool cached = fs::exists(files[5]);
-  if (from.empty() && cached) {
-    std::ifstream k(key);
-    std::string line;
-    std::getline(k, line);
-    cached = line == buf;
-  }
-  if (!from.empty() && !cached) throw InputError("--from " + from + ": no wall-*.csv files");
-  if (cached) {
-    std::fprintf(stderr, "h3: using DEM walls in %s\n", dir.c_str());
-    return files;
-  }
-  ensure_directory(dir);
-  std::fprintf(stderr, "h3: making the DEM packing (%s)\n", buf);
-  const auto res = dem::make_packing(opt, [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); });
-  for (int w = 0; w < 6; ++w) write_field_csv(files[w], res.walls[w]);
-  Json j = summary_head("h3 dem");
-  j["results"] = dem::stats_to_json(res.stats);
-  write_json((fs::path(dir) / "summary.json").string(), j);
-  write_atomically(key, [&](std::ostream& o) { o << buf << "\n"; });
-  return files;
+  const auto p = from.empty() ? studies::study_packing((fs::path(out) / "packings").string(), opt)
+                              : studies::load_packing_dir(from);
+  std::fprintf(stderr, "h3: using DEM walls in %s\n", p.dir.c_str());
+  return p.files;
 }
 
 std::string fmt(double v) {
@@ -87,8 +64,8 @@ int main(int argc, char** argv) {
   app.add_option("--from", from, "existing `granforce dem` output directory (skips the DEM run)");
   app.add_option("--particles", dopt.particles, "DEM: N")->capture_default_str();
   app.add_option("--volume-fraction", dopt.volume_fraction, "DEM: ν")->capture_default_str();
-  app.add_option("--seed", dopt.seed, "seed of the DEM, the surrogates and the bootstrap")->capture_default_str();
-  app.add_option("--threads", dopt.threads, "DEM threads")->capture_default_str();
+  app.add_option("--seed", dopt.seed, "seed of the DEM, the surrogates and the bootstrap")->capture_default_str()->check(granforce::cli::seed_check());
+  app.add_option("--threads", dopt.threads, "DEM threads")->capture_default_str()->check(granforce::cli::at_least(1));
   app.add_option("--realisations", copt.realisations, "surrogate fields per wall")->capture_default_str();
   app.add_option("--r-min", copt.analysis.cells.r_min, "smallest R*")->capture_default_str();
   app.add_option("--r-max", copt.analysis.cells.r_max, "largest R* (fixes the centres)")->capture_default_str();

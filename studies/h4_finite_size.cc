@@ -18,6 +18,7 @@
 
 #include "models/generator_table.h"
 #include "src/atomic_file.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/exponent_scan.h"
 #include "src/figures.h"
@@ -65,8 +66,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> from;
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
-  app.add_option("--seed", seed, "DEM, shuffle and bootstrap seed")->capture_default_str();
-  app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "DEM, shuffle and bootstrap seed")->capture_default_str()->check(granforce::cli::seed_check());
+  app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(granforce::cli::at_least(1));
   app.add_option("--sizes", sizes, "particle numbers (default 2000 8000 20000; --scale adds 100000)");
   app.add_option("--from", from, "packing directories (wall-*.csv, summary.json) instead of DEM runs")->check(CLI::ExistingDirectory);
   app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "src/atomic_file.h"
+#include "src/cli/options.h"
 #include "src/correlation.h"
 #include "src/errors.h"
 #include "src/exponent_scan.h"
@@ -48,8 +49,8 @@ int main(int argc, char** argv) {
   std::vector<double> nus;
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
-  app.add_option("--seed", seed, "DEM, fit and bootstrap seed")->capture_default_str();
-  app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "DEM, fit and bootstrap seed")->capture_default_str()->check(granforce::cli::seed_check());
+  app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(granforce::cli::at_least(1));
   app.add_option("--particles", particles, "N per packing (default 8000; 20000 with --scale)");
   app.add_option("--nu", nus, "volume fractions of the linear-law series");
   app.add_option("--forces", forces, "forces fitted: walls, bulk or both")->capture_default_str();

@@ -21,6 +21,7 @@
 
 #include "src/atomic_file.h"
 #include "src/bulk_planes.h"
+#include "src/cli/options.h"
 #include "src/correlation.h"
 #include "src/errors.h"
 #include "src/exponent_scan.h"
@@ -81,8 +82,8 @@ int main(int argc, char** argv) {
   double half_width = 0;
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
-  app.add_option("--seed", seed, "DEM, fit and bootstrap seed")->capture_default_str();
-  app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "DEM, fit and bootstrap seed")->capture_default_str()->check(granforce::cli::seed_check());
+  app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(granforce::cli::at_least(1));
   app.add_option("--particles", particles, "N (default 8000; 20000 with --scale)");
   app.add_option("--half-width", half_width, "slab half-width in r_max (default: matched to the walls' contact density)");
   app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();

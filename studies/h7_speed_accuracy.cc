@@ -40,6 +40,7 @@
 #include "src/atomic_file.h"
 #include "src/cell_grid.h"
 #include "src/cell_statistics.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/figures.h"
 #include "src/sample_statistics.h"
@@ -108,7 +109,7 @@ int main(int argc, char** argv) {
   long particles = 1000;
   bool skip_dem = false;
   app.add_option("--out", out, "output directory")->capture_default_str();
-  app.add_option("--seed", seed, "master seed")->capture_default_str();
+  app.add_option("--seed", seed, "master seed")->capture_default_str()->check(granforce::cli::seed_check());
   app.add_option("--threads", threads, "OpenMP threads of the analyser (0: default; DEM runs use 1)")->capture_default_str();
   app.add_option("--scale", scale, "multiplies N, wall sizes (√) and realisations")->capture_default_str();
   app.add_option("--particles", particles, "DEM particles N at scale 1")->capture_default_str();

@@ -32,6 +32,7 @@
 #include "models/study_walls.h"
 #include "src/atomic_file.h"
 #include "src/cell_statistics.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/fit/pdf_fit.h"
@@ -144,8 +145,8 @@ int main(int argc, char** argv) {
   long particles = 300;
   std::string granforce_exe;
   app.add_option("--out", out, "output directory")->capture_default_str();
-  app.add_option("--seed", seed, "master seed")->capture_default_str();
-  app.add_option("--threads", threads, "threads of the DEM runs")->capture_default_str();
+  app.add_option("--seed", seed, "master seed")->capture_default_str()->check(granforce::cli::seed_check());
+  app.add_option("--threads", threads, "threads of the DEM runs")->capture_default_str()->check(granforce::cli::at_least(1));
   app.add_option("--scale", scale, "multiplies the DEM size and the sample sizes")->capture_default_str();
   app.add_option("--particles", particles, "DEM particles of the timestep cases")->capture_default_str();
   app.add_option("--granforce", granforce_exe,

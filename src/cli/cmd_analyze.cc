@@ -8,10 +8,13 @@
 #include "src/atomic_file.h"
 #include "src/cell_statistics.h"
 #include "src/cli/commands.h"
+#include "src/cli/guards.h"
+#include "src/cli/options.h"
 #include "src/correlation.h"
 #include "src/field_csv.h"
 #include "src/figures.h"
 #include "src/json_summary.h"
+#include "src/output_set.h"
 
 namespace granforce::cli {
 namespace {
@@ -36,8 +39,12 @@ std::string num(double v) {
 
 void run(const AnalyzeArgs& a) {
   if (a.threads > 0) omp_set_num_threads(a.threads);
-  ensure_directory(a.out);
+  OutputSet set("--out", a.out);
+  for (const auto& f : a.files) set.check_input(f);
+  if (!a.json.empty()) set.check_extra("--json", a.json);
+  check_analysis_size(a.r_min, a.r_max, a.r_step, a.bootstrap, a.corr_bin, a.corr_max);
   const auto walls = read_field_csvs(a.files);
+  for (std::size_t i = 0; i < walls.size(); ++i) require_some_force(walls[i], a.files[i]);
   AnalysisOptions opt;
   opt.cells.r_min = a.r_min;
   opt.cells.r_max = a.r_max;
@@ -58,7 +65,7 @@ void run(const AnalyzeArgs& a) {
   namespace fs = std::filesystem;
   const std::string cells_csv = (fs::path(a.out) / "cells.csv").string();
   const std::string corr_csv = (fs::path(a.out) / "correlation.csv").string();
-  write_atomically(cells_csv, [&](std::ostream& o) {
+  set.write("cells.csv", [&](std::ostream& o) {
     o << "# estimator = " << a.cells << "\n# alpha = " << num(a.alpha) << "\n# seed = " << a.seed << "\n";
     o << "r_star,cells,mean_n,var_n,mu_p,sigma_p,delta_alpha,delta_rel,sigma_rel,clt_sigma_rel,clt_delta_rel,"
          "compound_sigma_p\n";
@@ -68,7 +75,7 @@ void run(const AnalyzeArgs& a) {
         << num(r.sigma_rel) << ',' << num(r.clt_sigma_rel) << ',' << num(r.clt_delta_rel) << ','
         << num(r.compound_sigma_p) << '\n';
   });
-  write_atomically(corr_csv, [&](std::ostream& o) {
+  set.write("correlation.csv", [&](std::ostream& o) {
     o << "r_star,pairs,c,c_stderr,one_minus_c\n";
     for (const auto& c : corr)
       o << num(c.r_star) << ',' << c.pairs << ',' << num(c.c) << ',' << num(c.c_stderr) << ',' << num(1 - c.c)
@@ -118,9 +125,6 @@ void run(const AnalyzeArgs& a) {
                   {"c_stderr", std::isfinite(c.c_stderr) ? Json(c.c_stderr) : Json()}});
   j["correlation"] = cj;
   j["outputs"] = {{"cells", cells_csv}, {"correlation", corr_csv}};
-  write_json((fs::path(a.out) / "summary.json").string(), j);
-  if (!a.json.empty()) write_json(a.json, j);
-
   if (a.figures) {
     const std::string body = R"(set datafile separator ','
 set multiplot layout 1,2 title 'granforce analyze: )" + a.cells + " cells, α = " + num(a.alpha) + R"('
@@ -142,7 +146,7 @@ plot 'cells.csv' skip 3 using 1:9 with points pt 7 title 'measured', \
      'cells.csv' skip 3 using 1:10 with lines lw 2 title 'CLT', \
      'cells.csv' skip 3 using 1:($12/$5) with lines dt 2 title 'compound iid'
 unset multiplot)";
-    render_figure(a.out, "cells", body);
+    set.figure("cells", body);
     const std::string cbody = R"(set datafile separator ','
 set logscale y
 set xlabel 'r^* = r / r_{max}'
@@ -150,8 +154,9 @@ set ylabel '|1 - C(r^*)|'
 set title 'Force correlation (reference paper, Fig. 8)'
 plot 'correlation.csv' skip 1 using 1:(abs($5)) with linespoints pt 7 title '|1 - C|', \
      'correlation.csv' skip 1 using 1:4 with lines dt 2 title 'stderr of C')";
-    render_figure(a.out, "correlation", cbody, 700, 500);
+    set.figure("correlation", cbody, 700, 500);
   }
+  set.commit(j);
   std::printf("n_delta_exponent %.4f [%.4f, %.4f]  sigma_r_exponent %.4f [%.4f, %.4f]  (%s, %ld centres, "
               "bootstrap over %ld %s)\n",
               res.n_delta.value, res.n_delta.ci_low, res.n_delta.ci_high, res.sigma_r.value, res.sigma_r.ci_low,
@@ -179,7 +184,8 @@ void add_analyze_command(CLI::App& app) {
   c->add_option("--bootstrap", args->bootstrap, "bootstrap resamples for the exponent intervals")
       ->capture_default_str();
   c->add_option("--seed", args->seed, "seed of the bootstrap and the independent-cell selection")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(seed_check());
   c->add_option("--corr-bin", args->corr_bin, "bin width of C(r), in r_max")->capture_default_str();
   c->add_option("--corr-max", args->corr_max, "largest r* of C(r)")->capture_default_str();
   c->add_option("--json", args->json, "also write the JSON summary here");

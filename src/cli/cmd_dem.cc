@@ -1,16 +1,19 @@
 // `granforce dem`: a static frictionless polydisperse packing in a walled cube and its six wall
 // force fields (dem/make_packing.h has the protocol).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <ostream>
 
 #include "dem/make_packing.h"
 #include "dem/output.h"
-#include "src/atomic_file.h"
+#include "dem/packing_dir.h"
 #include "src/cli/commands.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/json_summary.h"
+#include "src/output_set.h"
 
 namespace granforce::cli {
 
@@ -20,6 +23,7 @@ void add_dem_command(CLI::App& app) {
   auto json_path = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
   auto write_data = std::make_shared<bool>(false);
+  auto print_tag = std::make_shared<bool>(false);
   CLI::App* c = app.add_subcommand("dem", "Make a static frictionless packing in a walled cube and its six wall force fields");
   c->add_option("--particles", opt->particles, "number of spheres N")->capture_default_str();
   c->add_option("--volume-fraction", opt->volume_fraction, "target volume fraction ν in (0, 0.9)")->capture_default_str();
@@ -33,7 +37,7 @@ void add_dem_command(CLI::App& app) {
   c->add_option("--protocol", opt->protocol, "compression: growth | pressure")->capture_default_str();
   c->add_option("--pressure", opt->pressure, "pressure protocol: servo target pressure (0: move walls to L(ν))")->capture_default_str();
   c->add_option("--relax", opt->relax, "relaxation: md (damped velocity Verlet) | fire (FIRE 2.0)")->capture_default_str();
-  c->add_option("--seed", opt->seed, "master seed")->capture_default_str();
+  c->add_option("--seed", opt->seed, "master seed")->capture_default_str()->check(seed_check());
   c->add_option("--threads", opt->threads, "OpenMP threads")->capture_default_str();
   c->add_option("--epsilon", opt->epsilon, "static when Ekin/Epot <= epsilon")->capture_default_str();
   c->add_option("--residual", opt->residual, "FIRE: also force-balance residual <= this (0: off)")->capture_default_str();
@@ -44,33 +48,38 @@ void add_dem_command(CLI::App& app) {
   c->add_option("--growth-steps", opt->growth_steps, "growth protocol: steps of growth (default 20000 md, 2500 fire)");
   c->add_option("--wall-speed", opt->wall_speed, "pressure protocol: wall speed (default 0.05 r_max/t_c)");
   c->add_option("--max-steps", opt->max_steps, "give up after this many steps")->capture_default_str();
-  c->add_option("--out", *out, "output directory")->required();
+  c->add_option("--out", *out, "output directory (replaced as a whole)");
   c->add_option("--json", *json_path, "summary path (default DIR/summary.json)");
   c->add_flag("--lammps-data", *write_data, "also write the initial configuration as DIR/initial.data (LAMMPS)");
   c->add_flag("--quiet", *quiet, "no progress on stderr");
   c->add_option("--trace-ke", opt->trace_steps, "write Ekin after each of the first N steps to DIR/ke-trace.csv");
-  c->callback([opt, out, json_path, quiet, write_data] {
+  c->add_flag("--print-tag", *print_tag, "print the packing's directory name (the studies' cache) and exit");
+  c->callback([opt, out, json_path, quiet, write_data, print_tag] {
     dem::validate_options(*opt);
-    // Unwritable output is reported before any work starts.
-    dem::prepare_output_directory(*out);
-    const std::string dir = *out;
-    if (*write_data) dem::write_lammps_data(dir + "/initial.data", dem::initial_packing(*opt));
-    opt->failure_dump = dir + "/last-good.dump";
+    if (*print_tag) {
+      std::printf("%s\n", dem::packing_tag(*opt).c_str());
+      return;
+    }
+    if (out->empty()) throw InputError("--out: required (the output directory)");
+    // Every output path is checked before any work starts; the set is swapped in as a whole.
+    OutputSet set("--out", *out);
+    if (!json_path->empty()) set.check_extra("--json", *json_path);
+    if (*write_data) dem::write_lammps_data(set.path("initial.data"), dem::initial_packing(*opt));
+    opt->failure_dump = set.path("last-good.dump");
     opt->progress = !*quiet;
     dem::ProgressFn progress;
     if (!*quiet) progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-    const dem::DemResult res = dem::make_packing(*opt, progress);
-    for (int w = 0; w < 6; ++w)
-      write_field_csv(dir + "/wall-" + dem::kWallNames[w] + ".csv", res.walls[w]);
-    auto meta = res.walls[0].provenance.parameters;
-    meta.erase("wall");
-    meta.erase("wall_axes");
-    meta["source"] = "dem";
-    meta["seed"] = std::to_string(opt->seed);
-    dem::write_contacts_csv(dir + "/contacts.csv", res.contacts, meta);
-    dem::write_lammps_dump(dir + "/packing.dump", res.packing, res.stats.steps);
+    dem::DemResult res;
+    try {
+      res = dem::make_packing(*opt, progress);
+    } catch (const NumericalError& e) {
+      // The last good state is the failed run's evidence: it becomes the set, marked failed.
+      if (std::filesystem::exists(opt->failure_dump)) set.commit_failure(e.what());
+      throw;
+    }
+    Json j = dem::write_packing_files(set, *opt, res, "dem");
     if (!res.ekin_trace.empty())
-      write_atomically(dir + "/ke-trace.csv", [&](std::ostream& o) {
+      set.write("ke-trace.csv", [&](std::ostream& o) {
         o << "# seed = " << opt->seed << "\nstep,ekin\n";
         char buf[40];
         for (std::size_t k = 0; k < res.ekin_trace.size(); ++k) {
@@ -78,34 +87,8 @@ void add_dem_command(CLI::App& app) {
           o << k + 1 << ',' << buf << '\n';
         }
       });
-    dem::write_vtk(dir + "/packing.vtk", res.packing);
-    Json j = summary_head("dem");
-    Json in;
-    in["particles"] = opt->particles;
-    in["volume_fraction"] = opt->volume_fraction;
-    in["radius_ratio"] = opt->radius_ratio;
-    in["r_max"] = opt->r_max;
-    in["law"] = res.packing.law.law;
-    in["kn"] = res.packing.law.k;
-    if (res.packing.law.law == "hysteretic") in["k2"] = res.packing.law.k2;
-    in["gamma"] = res.packing.law.gamma;
-    in["restitution"] = opt->law.restitution;
-    in["protocol"] = opt->protocol;
-    in["pressure"] = opt->pressure;
-    in["relax"] = opt->relax;
-    in["seed"] = opt->seed;
-    in["threads"] = opt->threads;
-    in["epsilon"] = opt->epsilon;
-    in["residual"] = opt->residual;
-    j["inputs"] = in;
-    j["results"] = dem::stats_to_json(res.stats);
+    set.commit(j);
     const auto& s = res.stats;
-    for (const char* k : {"particles", "volume_fraction", "ekin_over_epot", "steps", "wall_seconds",
-                          "particle_steps_per_second", "mean_coordination", "rattlers", "bulk_pressure",
-                          "force_balance_residual"})
-      j[k] = j["results"][k];
-    j["wall_pressure"] = j["results"]["wall_pressure"];
-    write_json(json_path->empty() ? dir + "/summary.json" : *json_path, j);
     std::fprintf(stderr,
                  "dem: %s after %ld steps (%s): nu = %.5f, Ekin/Epot = %.3g, residual = %.3g, z = %.3f, "
                  "%ld rattlers, %.3g s, %.3g particle-steps/s\n",

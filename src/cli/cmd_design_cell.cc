@@ -5,15 +5,19 @@
 #include <filesystem>
 #include <ostream>
 
+#include "dem/packing_dir.h"
 #include "models/generator_table.h"
 #include "models/rsa_layout.h"
 #include "src/atomic_file.h"
 #include "src/cell_design.h"
 #include "src/cli/commands.h"
+#include "src/cli/guards.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/figures.h"
 #include "src/json_summary.h"
+#include "src/output_set.h"
 
 namespace granforce::cli {
 namespace {
@@ -33,21 +37,6 @@ struct DesignArgs {
   std::uint64_t seed = 1;
   std::string json, out = "design";
 };
-
-std::vector<std::string> files_in(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw InputError("--from " + dir + ": not a directory");
-  std::vector<std::string> walls, any;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const auto name = e.path().filename().string();
-    if (e.path().extension() != ".csv") continue;
-    if (name.rfind("wall-", 0) == 0) walls.push_back(e.path().string());
-    any.push_back(e.path().string());
-  }
-  auto& use = walls.empty() ? any : walls;
-  std::sort(use.begin(), use.end());
-  if (use.empty()) throw InputError("--from " + dir + ": no wall field CSV files (wall-*.csv or *.csv)");
-  return use;
-}
 
 // Model fields: realisation k takes its layout from stream 2k and its forces from stream 2k+1 of
 // the seed, as `granforce generate` does, so `generate --seed S --realisations K` gives the same walls.
@@ -91,9 +80,13 @@ Json answer_json(const DesignAnswer& d) {
 void run(const DesignArgs& a) {
   const int sources = !a.files.empty() + !a.from.empty() + !a.model.empty();
   if (sources != 1) throw InputError("give exactly one of: wall files, --from DIR, --model NAME");
-  ensure_directory(a.out);
+  OutputSet set("--out", a.out);
+  if (!a.json.empty()) set.check_extra("--json", a.json);
+  check_analysis_size(a.r_min, a.r_max, a.r_step, a.bootstrap);
   std::vector<std::string> files = a.files;
-  if (!a.from.empty()) files = files_in(a.from);
+  // A packing directory is read only when complete (its manifest matches).
+  if (!a.from.empty()) files = dem::packing_wall_files(a.from);
+  for (const auto& f : files) set.check_input(f);
   const auto walls = a.model.empty() ? read_field_csvs(files) : model_fields(a);
   DesignOptions opt;
   opt.tolerance = a.tolerance;
@@ -106,8 +99,7 @@ void run(const DesignArgs& a) {
   opt.seed = a.seed;
   const CellDesign d = design_cell(walls, opt);
 
-  const std::string csv = (fs::path(a.out) / "design.csv").string();
-  write_atomically(csv, [&](std::ostream& o) {
+  set.write("design.csv", [&](std::ostream& o) {
     o << "r_star,cells,mean_n,coverage,delta_rel\n";
     for (const auto& r : d.radii)
       o << r.r_star << ',' << r.cells << ',' << r.mean_n << ',' << r.coverage << ',' << r.delta_rel << '\n';
@@ -126,15 +118,13 @@ void run(const DesignArgs& a) {
   j["force_cv"] = d.force_cv;
   j["interval"] = {{"method", "percentile bootstrap, 95 %"}, {"resampling", d.resampling}, {"units", d.units},
                    {"resamples", d.resamples}};
-  write_json((fs::path(a.out) / "summary.json").string(), j);
-  if (!a.json.empty()) write_json(a.json, j);
-
-  render_figure(a.out, "design", "set datafile separator ','\nset xlabel 'R^* = R / r_{max}'\n"
+  set.figure("design", "set datafile separator ','\nset xlabel 'R^* = R / r_{max}'\n"
                 "set ylabel 'fraction of cells within ±" + num(100 * a.tolerance) + " % of μ_P'\n"
                 "set key bottom right\nset yrange [0:1]\n"
                 "plot 'design.csv' skip 1 using 1:4 with linespoints pt 7 title 'measured coverage', " +
                 num(a.confidence) + " with lines dt 2 title 'confidence " + num(a.confidence) + "'",
                 700, 500);
+  set.commit(j);
 
   std::printf("pressure cell for ±%g %% of the mean pressure with probability %g (%s cells):\n",
               100 * a.tolerance, a.confidence, a.cells.c_str());
@@ -153,7 +143,7 @@ void add_design_cell_command(CLI::App& app) {
   auto a = std::make_shared<DesignArgs>();
   CLI::App* c = app.add_subcommand("design-cell", "Pressure-cell size for a reading within ±tolerance of the mean");
   c->add_option("files", a->files, "wall force field CSV files")->check(CLI::ExistingFile);
-  c->add_option("--from", a->from, "directory of wall fields (wall-*.csv, e.g. a `granforce dem` output)");
+  c->add_option("--from", a->from, "packing directory (a `granforce dem` or `import` output; refused unless complete)");
   c->add_option("--model", a->model, "force model from the generator table (uniform, qmodel, fitted, ...)");
   c->add_option("--param", a->params, "model option KEY=VALUE (e.g. C=1.8, preset=nu0.70)");
   c->add_option("--lx", a->lx, "model walls: extent in r_max")->capture_default_str();
@@ -167,7 +157,7 @@ void add_design_cell_command(CLI::App& app) {
   c->add_option("--r-step", a->r_step, "radius step")->capture_default_str();
   c->add_option("--cells", a->cells, "estimator: paper or independent")->capture_default_str();
   c->add_option("--bootstrap", a->bootstrap, "bootstrap resamples")->capture_default_str();
-  c->add_option("--seed", a->seed, "seed (bootstrap, cell selection, model walls)")->capture_default_str();
+  c->add_option("--seed", a->seed, "seed (bootstrap, cell selection, model walls)")->capture_default_str()->check(seed_check());
   c->add_option("--json", a->json, "also write the JSON summary here");
   c->add_option("--out", a->out, "output directory")->capture_default_str();
   c->callback([a] { run(*a); });

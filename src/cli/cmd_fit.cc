@@ -5,11 +5,14 @@
 
 #include "src/atomic_file.h"
 #include "src/cli/commands.h"
+#include "src/cli/guards.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/fit/fit_report.h"
 #include "src/fit/pdf_fit.h"
 #include "src/json_summary.h"
+#include "src/output_set.h"
 
 namespace granforce::cli {
 namespace {
@@ -51,9 +54,12 @@ void run(const FitArgs& a) {
   if (a.bin_width <= 0) throw InputError("--bin-width: must be positive");
   if (a.restarts < 1) throw InputError("--restarts: must be at least 1");
   if (a.bootstrap < 0) throw InputError("--bootstrap: must not be negative");
-  ensure_directory(a.out);
+  OutputSet set("--out", a.out);
+  for (const auto& f : a.files) set.check_input(f);
+  if (!a.json.empty()) set.check_extra("--json", a.json);
 
   const auto walls = read_field_csvs(a.files);
+  for (std::size_t i = 0; i < walls.size(); ++i) require_some_force(walls[i], a.files[i]);
   std::vector<double> forces;
   Json inputs = Json::array();
   for (std::size_t i = 0; i < walls.size(); ++i) {
@@ -78,7 +84,7 @@ void run(const FitArgs& a) {
   const fit::PdfFit qmodel = o.model == fit::PdfModel::qmodel ? result : fit::fit_force_pdf(forces, qo);
 
   namespace fs = std::filesystem;
-  fit::write_fit_tables(a.out, "fit", result, qmodel);
+  fit::write_fit_tables(set.stage(), "fit", result, qmodel);
   Json j = summary_head("fit");
   j["inputs"] = inputs;
   j["normalise"] = a.normalise;
@@ -88,13 +94,12 @@ void run(const FitArgs& a) {
   j["outputs"] = {{"bins", (fs::path(a.out) / "fit_bins.csv").string()},
                   {"curve", (fs::path(a.out) / "fit_curve.csv").string()},
                   {"figure", (fs::path(a.out) / "fit.png").string()}};
-  write_json((fs::path(a.out) / "summary.json").string(), j);
-  if (!a.json.empty()) write_json(a.json, j);
   if (a.figures) {
     const std::string title = "granforce fit: " + a.model + " (" + a.method + "), " +
                               std::to_string(forces.size()) + " forces";
-    fit::render_fit_figure(a.out, "fit", result, qmodel, title);
+    fit::render_fit_figure(set.stage(), "fit", result, qmodel, title);
   }
+  set.commit(j);
   print_fit(result);
   if (o.model != fit::PdfModel::qmodel)
     std::printf("  companion q-model: C = %.5g +- %.3g\n", qmodel.parameters[0].value, qmodel.parameters[0].std_error);
@@ -119,7 +124,7 @@ void add_fit_command(CLI::App& app) {
   c->add_option("--restarts", args->restarts, "starts (first unperturbed)")->capture_default_str();
   c->add_option("--bootstrap", args->bootstrap, "parametric-bootstrap replicates for cross-check errors")
       ->capture_default_str();
-  c->add_option("--seed", args->seed, "seed of restarts and bootstrap")->capture_default_str();
+  c->add_option("--seed", args->seed, "seed of restarts and bootstrap")->capture_default_str()->check(seed_check());
   c->add_flag("--allow-unstable", args->allow_unstable, "exit 0 even if the fit is unstable or degenerate");
   c->add_option("--json", args->json, "also write the JSON summary here");
   c->add_option("--out", args->out, "output directory")->capture_default_str();

@@ -4,12 +4,14 @@
 #include <filesystem>
 #include <memory>
 
-#include "src/atomic_file.h"
+#include "dem/packing_dir.h"
 #include "src/cli/commands.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/fit/fit_report.h"
 #include "src/fit/fit_table.h"
 #include "src/json_summary.h"
+#include "src/output_set.h"
 
 namespace granforce::cli {
 namespace {
@@ -30,13 +32,19 @@ void run(const FitTableArgs& a) {
   o.bin_width = a.bin_width;
   o.restarts = a.restarts;
   o.seed = a.seed;
-  ensure_directory(a.out);
+  OutputSet set("--out", a.out);
+  if (!a.json.empty()) set.check_extra("--json", a.json);
+  // Each directory is used only when complete (its manifest matches), and never inside --out.
+  for (const auto& d : a.dirs) {
+    dem::packing_wall_files(d);
+    set.check_input(d);
+  }
   const std::vector<fit::TableRow> rows = fit::fit_dem_directories(a.dirs, a.forces, o, a.pool);
   namespace fs = std::filesystem;
   const std::string csv = (fs::path(a.out) / "table1.csv").string();
   const std::string md = (fs::path(a.out) / "table1.md").string();
-  fit::write_table_csv(csv, rows);
-  fit::write_table_markdown(md, rows, a.forces);
+  fit::write_table_csv(set.path("table1.csv"), rows);
+  fit::write_table_markdown(set.path("table1.md"), rows, a.forces);
   Json j = summary_head("fit-table");
   j["forces"] = a.forces;
   j["options"] = {{"method", a.method}, {"eliminate", a.eliminate}, {"bin_width", a.bin_width},
@@ -54,8 +62,7 @@ void run(const FitTableArgs& a) {
   }
   j["rows"] = jr;
   j["outputs"] = {{"csv", csv}, {"markdown", md}};
-  write_json((fs::path(a.out) / "summary.json").string(), j);
-  if (!a.json.empty()) write_json(a.json, j);
+  set.commit(j);
   if (!all_ok && !a.allow_unstable)
     throw NumericalError("some fits are not trustworthy (see " + md + "); pass --allow-unstable to accept them");
 }
@@ -71,7 +78,7 @@ void add_fit_table_command(CLI::App& app) {
   c->add_flag("--eliminate", args->eliminate, "fit (a, b); c, d from the normalisation relations");
   c->add_option("--bin-width", args->bin_width, "histogram bin width in f*")->capture_default_str();
   c->add_option("--restarts", args->restarts, "starts per fit")->capture_default_str();
-  c->add_option("--seed", args->seed, "seed of restarts and checks")->capture_default_str();
+  c->add_option("--seed", args->seed, "seed of restarts and checks")->capture_default_str()->check(seed_check());
   c->add_flag("--allow-unstable", args->allow_unstable, "exit 0 even if some fits are unstable");
   c->add_flag("!--no-pool", args->pool, "one row per directory instead of pooling directories with the same ν");
   c->add_option("--json", args->json, "also write the JSON summary here");

@@ -17,9 +17,11 @@
 #include "models/rsa_layout.h"
 #include "src/atomic_file.h"
 #include "src/cli/commands.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/json_summary.h"
+#include "src/output_set.h"
 
 namespace granforce::cli {
 namespace {
@@ -66,6 +68,24 @@ void run(const GenerateArgs& a) {
   if (a.like.empty() && (a.lx_opt->count() == 0 || a.ly_opt->count() == 0))
     throw InputError("--lx/--ly: give the wall size (--lx, --ly, --r-max, --radius-ratio) or --like FILE");
 
+  // Every output path is checked before any work: writable, no two on one file, none on the input.
+  if (a.out.empty()) throw InputError("--out: empty path");
+  const std::string json_path =
+      a.json.empty() ? (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + ".json")).string() : a.json;
+  std::vector<std::pair<std::string, std::string>> outputs;  // (option, path)
+  for (int k = 0; k < a.realisations; ++k) outputs.emplace_back("--out", realisation_path(a.out, k, a.realisations));
+  outputs.emplace_back(a.json.empty() ? "the JSON summary (default --json)" : "--json", json_path);
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    // --out's directory is made if missing; an explicit --json must name an existing one.
+    check_output_file(outputs[i].first, outputs[i].second, outputs[i].first != "--json");
+    if (!a.like.empty() && same_path(outputs[i].second, a.like))
+      throw InputError(outputs[i].first + " " + outputs[i].second + ": is the input --like " + a.like +
+                       "; write the output elsewhere");
+    for (std::size_t k = 0; k < i; ++k)
+      if (same_path(outputs[i].second, outputs[k].second))
+        throw InputError(outputs[i].first + " " + outputs[i].second + ": the same file as " + outputs[k].first + " " +
+                         outputs[k].second);
+  }
   WallForceField like;
   if (!a.like.empty()) like = read_field_csv(a.like);
   RsaOptions rsa;
@@ -76,6 +96,7 @@ void run(const GenerateArgs& a) {
 
   const fs::path parent = fs::path(a.out).parent_path();
   if (!parent.empty()) ensure_directory(parent.string());
+  Json manifest = Json::object();
 
   Json files = Json::array();
   WallForceField layout;
@@ -109,6 +130,7 @@ void run(const GenerateArgs& a) {
     }
     const std::string path = realisation_path(a.out, k, a.realisations);
     write_field_csv(path, field);
+    manifest[path] = {{"bytes", fs::file_size(path)}, {"fnv1a64", file_checksum(path)}};
     std::fprintf(stderr, "generate %s: realisation %d/%d, %ld contacts, mean force %.4f -> %s\n", a.model.c_str(),
                  k + 1, a.realisations, static_cast<long>(field.size()), field.forces.mean(), path.c_str());
     Json fj;
@@ -133,8 +155,8 @@ void run(const GenerateArgs& a) {
     j["layout"] = {{"kind", "rsa"}, {"lx", a.lx}, {"ly", a.ly}, {"r_max", a.r_max},
                    {"radius_ratio", a.radius_ratio}, {"same_layout", a.same_layout}};
   j["files"] = files;
-  const std::string json_path =
-      a.json.empty() ? (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + ".json")).string() : a.json;
+  // Written last: the realisations this run wrote, with their sizes and checksums.
+  j["manifest"] = {{"files", manifest}};
   write_json(json_path, j);
 }
 
@@ -161,7 +183,7 @@ void add_generate_command(CLI::App& app) {
         c->add_option("--radius-ratio", a->radius_ratio, "r_max / r_min of the RSA radii")->capture_default_str();
     CLI::Option* same = c->add_flag("--same-layout", a->same_layout, "one RSA layout for every realisation");
     for (CLI::Option* o : {a->lx_opt, a->ly_opt, rm, rr, same}) like->excludes(o);
-    c->add_option("--seed", a->seed, "master seed")->required();
+    c->add_option("--seed", a->seed, "master seed")->required()->check(seed_check());
     c->add_option("--out", a->out, "output field CSV (K > 1: OUT-000.csv ...)")->required();
     c->add_option("--realisations", a->realisations, "number of independent realisations K")->capture_default_str();
     c->add_option("--param", a->params, "extra model option KEY=VALUE (repeatable)");

@@ -6,8 +6,10 @@
 #include "dem/lammps_import.h"
 #include "dem/make_packing.h"
 #include "dem/output.h"
+#include "dem/packing_dir.h"
 #include "src/atomic_file.h"
 #include "src/cli/commands.h"
+#include "src/cli/options.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/json_summary.h"
@@ -28,11 +30,12 @@ void add_import_command(CLI::App& app) {
   c->add_option("--kn", a->kn, "normal stiffness k of the LSD law (f = k δ)")->required();
   c->add_option("--walls", a->walls, "wall positions xlo,xhi,ylo,yhi,zlo,zhi")->required();
   c->add_option("--out", a->out, "output directory")->required();
-  c->add_option("--seed", a->seed, "seed recorded in the provenance (the run that made the dump)");
+  c->add_option("--seed", a->seed, "seed recorded in the provenance (the run that made the dump)")->check(seed_check());
   c->callback([a] {
     if (!(a->kn > 0)) throw InputError("--kn: stiffness must be > 0");
     const dem::Box box = dem::parse_walls(a->walls, "--walls");
-    ensure_directory(a->out);
+    OutputSet set("--out", a->out);
+    set.check_input(a->dump);
     dem::Packing p = dem::read_lammps_dump(a->dump);
     p.box = box;
     p.law.law = "lsd";
@@ -44,15 +47,11 @@ void add_import_command(CLI::App& app) {
         if (p.positions(ax, i) < box.lo[ax] || p.positions(ax, i) > box.hi[ax])
           throw InputError(a->dump + ": particle " + std::to_string(i + 1) + " lies outside the walls given by --walls");
     const auto walls = dem::wall_fields(p, "lammps", {{"dump", a->dump}});
-    for (int w = 0; w < 6; ++w) write_field_csv(a->out + "/wall-" + dem::kWallNames[w] + ".csv", walls[w]);
     const dem::DemStats s = dem::analyse_packing(p, 1);
-    Json j = summary_head("import lammps");
+    // All six walls and the summary are swapped in as one set (dem/packing_dir.h), or nothing.
+    Json j = dem::write_imported_packing(set, p, walls, s, "import lammps");
     j["inputs"] = {{"dump", a->dump}, {"kn", a->kn}, {"walls", a->walls}, {"seed", a->seed}};
-    j["results"] = dem::stats_to_json(s);
-    // Top-level copies, as `granforce dem` writes them (fit-table and the studies read these).
-    j["particles"] = s.particles;
-    j["volume_fraction"] = s.volume_fraction;
-    write_json(a->out + "/summary.json", j);
+    set.commit(j);
     std::fprintf(stderr, "import: %ld particles, nu = %.5f, wall forces", s.particles, s.volume_fraction);
     for (const auto& w : s.walls) std::fprintf(stderr, " %s=%.10g", w.name.c_str(), w.force);
     std::fprintf(stderr, "\n");

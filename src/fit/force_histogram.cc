@@ -1,5 +1,7 @@
 #include "src/fit/force_histogram.h"
 
+#include "src/resource_guard.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -25,7 +27,9 @@ ForceHistogram make_force_histogram(const std::vector<double>& forces, double bi
     largest = std::max(largest, forces[i]);
   }
   if (f_max <= 0) f_max = largest;
-  const int n_fine = std::max(1, static_cast<int>(std::floor(f_max / bin_width)) + 1);
+  const int n_fine = std::max(1, static_cast<int>(checked_count(std::floor(f_max / bin_width), 1e7,
+                                                                "--bin-width: the histogram of f* up to " +
+                                                                    std::to_string(f_max))) + 1);
   std::vector<double> fine(n_fine, 0.0);
   double overflow = 0;
   const double top = n_fine * bin_width;

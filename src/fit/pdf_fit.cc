@@ -1,6 +1,7 @@
 #include "src/fit/pdf_fit.h"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -479,17 +480,44 @@ RunResult run_one(const std::vector<double>& f, const ForceHistogram& h, const P
                                     : run_least_squares<M>(h, o, std::move(start));
 }
 
+// Fewest forces per free parameter for a trustworthy fit (see fit_with).
+constexpr int kSamplesPerParameter = 50;
+
+// Ceres logs through glog; before InitGoogleLogging glog prefixes every message with a warning
+// about that, and Ceres logs as errors what the fitter reports itself as warnings (e.g. "covariance
+// could not be computed"). So glog is initialised once and shows only fatal messages.
+void quiet_glog() {
+  static const bool done = [] {
+    if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("granforce");
+    FLAGS_logtostderr = true;
+    FLAGS_minloglevel = google::GLOG_FATAL;
+    return true;
+  }();
+  (void)done;
+}
+
 template <class M>
 PdfFit fit_with(const std::vector<double>& f, const PdfFitOptions& o) {
   PdfFit fit;
   fit.options = o;
   fit.n_samples = static_cast<double>(f.size());
   fit.n_free = M::kFree;
+  quiet_glog();
+  if (!f.empty() && std::all_of(f.begin(), f.end(), [&](double x) { return x == f.front(); }))
+    throw InputError("fit: all " + std::to_string(f.size()) + " forces are equal; there is no distribution to fit");
   const ForceHistogram h = make_force_histogram(f, o.bin_width, o.min_count);
   const int n_data = o.method == FitMethod::lsq ? h.bins() - 1 : h.bins();
-  if (o.method != FitMethod::mle && n_data <= M::kFree)
-    throw InputError("fit: only " + std::to_string(n_data) + " bins for " +
-                     std::to_string(M::kFree) + " parameters (too few samples or --bin-width too large)");
+  if (o.method != FitMethod::mle && n_data <= M::kFree) {
+    const double f_max = *std::max_element(f.begin(), f.end());
+    const double below = static_cast<double>(std::count_if(f.begin(), f.end(), [&](double x) { return x < o.bin_width; }));
+    if (below >= 0.9 * static_cast<double>(f.size()))
+      throw InputError("fit: one force dominates the mean (largest f* = " + fmt(f_max) + "), so " +
+                       std::to_string(static_cast<long>(below)) + " of " + std::to_string(f.size()) +
+                       " forces fall in the first bin; remove the outlier or check the data");
+    throw InputError("fit: only " + std::to_string(n_data) + " bins for " + std::to_string(M::kFree) +
+                     " parameters from " + std::to_string(f.size()) + " forces at --bin-width " + fmt(o.bin_width) +
+                     " (too few samples or --bin-width too large)");
+  }
   if (o.method == FitMethod::mle && static_cast<int>(f.size()) <= M::kFree)
     throw InputError("fit: too few samples for the unbinned fit");
   if (o.method == FitMethod::mle && o.model == PdfModel::qmodel &&
@@ -591,6 +619,16 @@ PdfFit fit_with(const std::vector<double>& f, const PdfFitOptions& o) {
   // that ends within 4 of the best but more than 1σ away from it is a competing minimum.
   int n_converged = 0, n_at_best = 0;
   fit.stable = fit.converged;
+  // Why a floor: the errors reported are asymptotic (Gaussian), and src/fit/NOTES.md's note that
+  // eq. (2) fits become stable only from about 10^4 forces (tests/test_fit_coverage.cc) shows how
+  // far from asymptotic small samples are. Below kSamplesPerParameter forces per free parameter a
+  // fit is never called trustworthy, whatever its restarts and bootstrap say.
+  if (fit.n_samples < kSamplesPerParameter * M::kFree) {
+    fit.stable = false;
+    fit.warnings.push_back("only " + std::to_string(f.size()) + " forces for " + std::to_string(M::kFree) +
+                           " free parameters (the floor is " + std::to_string(kSamplesPerParameter) +
+                           " per parameter, " + std::to_string(kSamplesPerParameter * M::kFree) + ")");
+  }
   if (!fit.converged) fit.warnings.push_back("the best run did not converge (" + b.termination + ")");
   for (int r = 0; r < o.restarts; ++r) {
     const RunResult& run = runs[r];
@@ -698,9 +736,13 @@ PdfFit fit_with(const std::vector<double>& f, const PdfFitOptions& o) {
     const int n_ok = static_cast<int>(reps.size());
     if (o.bootstrap > 0 && n_ok >= 2)
       for (int i = 0; i < M::kFull; ++i) fit.parameters[i].bootstrap_error = mean_sd(reps, i).second;
-    if (n_ok < n_boot)
+    if (n_ok < n_boot) {
       fit.warnings.push_back(std::to_string(n_boot - n_ok) + " of " + std::to_string(n_boot) +
                              " bootstrap refits failed");
+      // The same 90 % rule as the stability check below: errors from the refits that survived
+      // describe only the easy replicates, so more failures make the fit untrustworthy.
+      if (n_ok * 10 < n_boot * 9) fit.stable = false;
+    }
     if (n_check > 0) {
       // 20 replicates estimate a spread to ±16 % and a mean to ±0.22σ: a factor 2 in the spread
       // or a 1σ shift of the mean is far outside that, so this check fails only where the
