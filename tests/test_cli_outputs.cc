@@ -275,6 +275,52 @@ TEST_CASE("§1.3 a kill at any rename leaves the old set or the new one, never a
   for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string()[0] != '.');
 }
 
+TEST_CASE("§1.3 a kill at any rename of `granforce dem` never mixes walls of two seeds", "[cli][slow]") {
+  if (!have("strace")) {
+    WARN("strace not installed (apt-get install strace): the kill-at-rename case is not run");
+    return;
+  }
+  const fs::path d = scratch("kill_dem");
+  const fs::path out = d / "out";
+  auto dem = [&](int seed, const std::string& prefix = "") {
+    return run("dem --particles 150 --quiet --seed " + std::to_string(seed) + " --out " + q(out), prefix);
+  };
+  REQUIRE(dem(1).code == 0);
+  const auto seed1 = tree(out);
+  const fs::path log = d / "count.log";
+  REQUIRE(dem(2, "strace -o " + q(log) + " -e trace=rename,renameat2 ").code == 0);
+  const auto seed2 = tree(out);
+  std::map<std::string, int> calls;
+  {
+    std::ifstream in(log);
+    std::string line;
+    while (std::getline(in, line))
+      for (const char* sc : {"renameat2(", "rename("})
+        if (line.rfind(sc, 0) == 0) {
+          ++calls[std::string(sc, std::strlen(sc) - 1)];
+          break;
+        }
+  }
+  REQUIRE(calls["rename"] >= 8);
+  // Every file but summary.json (which holds the run's wall time) is the same bytes for a seed.
+  auto same = [](std::map<std::string, std::string> a, std::map<std::string, std::string> b) {
+    a.erase("summary.json");
+    b.erase("summary.json");
+    return a == b;
+  };
+  REQUIRE_FALSE(same(seed1, seed2));
+  for (const auto& [sc, n] : calls)
+    for (int k = 1; k <= n; ++k) {
+      REQUIRE(dem(1).code == 0);
+      const Run r = dem(2, "strace -o /dev/null -e inject=" + sc + ":signal=SIGKILL:when=" + std::to_string(k) + " ");
+      INFO("killed at " << sc << " " << k << " of " << n << " (exit " << r.code << ")");
+      CHECK(r.code == 128 + 9);
+      const auto now = tree(out);
+      CHECK((same(now, seed1) || same(now, seed2)));
+      CHECK(now.count("summary.json") == 1);
+    }
+}
+
 TEST_CASE("§1.3 §1.4 a full disk exits non-zero and leaves no truncated file under a final name", "[cli][slow]") {
   const fs::path d = scratch("full");
   const fs::path f = field(d);
@@ -369,6 +415,16 @@ TEST_CASE("§4 sizes from options are refused with the option and the size, not 
   CHECK(r.code == 2);
   CHECK(contains(r.err, "--bin-width"));
   CHECK_FALSE(contains(r.err, "too large"));
+  // A sparse wall of 1e6 x 1e6 r_max: its contact grid, not a bare std::bad_alloc.
+  {
+    std::ofstream o(d / "sparse.csv");
+    o << "# lx = 1e6\n# ly = 1e6\n# r_max = 1\nx,y,radius,force\n";
+    for (int i = 1; i <= 50; ++i) o << i * 1000 + 0.5 << "," << i * 700 + 0.5 << ",0.5," << 1 + 0.01 * i << "\n";
+  }
+  r = run("analyze " + q(d / "sparse.csv") + " --out " + q(d / "a"));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "contact grid"));
+  CHECK_FALSE(contains(r.err, "bad_alloc"));
   for (const char* o : {"a", "fit"}) CHECK_FALSE(fs::exists(d / o));
 }
 

@@ -79,13 +79,14 @@ TEST_CASE("granforce fit writes each parameter with value and stderr", "[unit]")
 TEST_CASE("granforce fit exit codes", "[unit]") {
   REQUIRE(have_cli());  // the test needs build/bin/granforce (built with the tests)
   const fs::path d = scratch("codes");
+  // --out is a directory of its own: it is replaced as a whole, so it cannot hold the input.
   const std::string field = write_field(d, 50, 4);
-  CHECK(run("fit " + field + " --model gauss --out " + d.string()) == 2);
-  CHECK(run("fit " + field + " --method bayes --out " + d.string()) == 2);
-  CHECK(run("fit " + field + " --bin-width -1 --out " + d.string()) == 2);
+  CHECK(run("fit " + field + " --model gauss --out " + (d / "out").string()) == 2);
+  CHECK(run("fit " + field + " --method bayes --out " + (d / "out").string()) == 2);
+  CHECK(run("fit " + field + " --bin-width -1 --out " + (d / "out").string()) == 2);
   // 50 forces: not trustworthy (exit 3), or trustworthy only with some relative error > 50 %.
   const std::string json = (d / "small.json").string();
-  const int rc = run("fit " + field + " --json " + json + " --out " + d.string() + " --no-figures");
+  const int rc = run("fit " + field + " --json " + json + " --out " + (d / "out").string() + " --no-figures");
   REQUIRE((rc == 0 || rc == 3));
   std::ifstream in(json);
   const auto j = nlohmann::json::parse(in);
@@ -97,7 +98,7 @@ TEST_CASE("granforce fit exit codes", "[unit]") {
   } else {
     CHECK_FALSE(j["fit"]["trustworthy"].get<bool>());
   }
-  CHECK(run("fit " + field + " --allow-unstable --out " + d.string() + " --no-figures") == 0);
+  CHECK(run("fit " + field + " --allow-unstable --out " + (d / "out").string() + " --no-figures") == 0);
 }
 
 #ifdef CHECK_EQ
