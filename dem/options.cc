@@ -94,6 +94,8 @@ RunPlan plan_run(const DemOptions& given) {
   if (o.lattice_fraction >= o.volume_fraction) bad("--volume-fraction: must exceed the initial lattice fraction " + fmt_g(o.lattice_fraction));
   if (o.pressure < 0) bad("--pressure: must be >= 0");
   if (o.max_steps < 1) bad("--max-steps: must be >= 1");
+  if (o.protocol == "growth" && o.growth_steps > o.max_steps)
+    bad("--growth-steps " + std::to_string(o.growth_steps) + ": more than --max-steps " + std::to_string(o.max_steps));
   RunPlan plan;
   plan.opt = o;
   plan.row = &row;

@@ -32,6 +32,8 @@ void compress_growth(Run<Law>& run) {
     const double s = s0 + (1.0 - s0) * static_cast<double>(g) / static_cast<double>(G);
     run.md_step(dt, [&] { set_scale(s); });
     run.after_step("growth", g, G, false);
+    if (run.steps() >= run.opt().max_steps)
+      run.fail("growth did not finish within --max-steps " + std::to_string(run.opt().max_steps));
   }
   set_scale(1.0);
 }

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <vector>
 
+#include "src/resource_guard.h"
+
 namespace granforce {
 
 class CellGrid {
@@ -18,8 +20,11 @@ class CellGrid {
   CellGrid(const Eigen::Matrix2Xd& points, double lx, double ly, double cell, bool periodic = false)
       : pts_(&points), lx_(lx), ly_(ly), periodic_(periodic) {
     cell_ = std::max(cell, 1e-12);
-    nx_ = std::max(1, static_cast<int>(std::ceil(lx / cell_)));
-    ny_ = std::max(1, static_cast<int>(std::ceil(ly / cell_)));
+    const double bins_x = std::ceil(lx / cell_), bins_y = std::ceil(ly / cell_);
+    require_memory(bins_x * bins_y * 4, "a wall of " + std::to_string(lx) + " x " + std::to_string(ly) +
+                                            " (in r_max): its contact grid");
+    nx_ = std::max(1, static_cast<int>(checked_count(bins_x, 2e9, "the wall's contact grid along x")));
+    ny_ = std::max(1, static_cast<int>(checked_count(bins_y, 2e9, "the wall's contact grid along y")));
     if (periodic_) {  // buckets must tile the period exactly for the wrap-around
       cell_x_ = lx / nx_;
       cell_y_ = ly / ny_;

@@ -12,6 +12,7 @@
 #include "dem/mercurydpm_import.h"
 #include "dem/output.h"
 #include "dem/scene.h"
+#include "src/output_set.h"
 #include "src/cli/commands.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
@@ -35,6 +36,7 @@ struct Imported {
   double kn = 0;            // > 0: stiffness for the walls without engine forces
   std::map<std::string, std::string> parameters;  // provenance (input files)
   Json inputs;
+  std::vector<std::string> input_files;  // refused inside the output directory
 };
 
 // Builds the six fields, then writes them and summary.json into `out` (created only now, after
@@ -90,8 +92,11 @@ void write_import(const Imported& im, const std::string& out) {
                                       {"source", im.engine.origin[w]}};
   }
   for (int w = 0; w < 6; ++w) validate(fields[w], std::string("wall ") + dem::kWallNames[w] + " of the import");
-  dem::prepare_output_directory(out);
-  for (int w = 0; w < 6; ++w) write_field_csv(out + "/wall-" + dem::kWallNames[w] + ".csv", fields[w]);
+  // All six walls and the summary are swapped in as one set (src/output_set.h), or nothing.
+  OutputSet set("--out", out);
+  for (const auto& f : im.input_files)
+    if (!f.empty()) set.check_input(f);
+  for (int w = 0; w < 6; ++w) write_field_csv(set.path(std::string("wall-") + dem::kWallNames[w] + ".csv"), fields[w]);
   Json j = summary_head(im.command);
   j["inputs"] = im.inputs;
   Json origin;
@@ -102,7 +107,7 @@ void write_import(const Imported& im, const std::string& out) {
   j["particles"] = static_cast<long>(p.size());
   j["volume_fraction"] = p.volume_fraction();
   j["wall_pressure"] = results["wall_pressure"];
-  write_json(out + "/summary.json", j);
+  set.commit(j);
   std::fprintf(stderr, "%s: %ld particles, nu = %.5f, wall forces", im.command.c_str(), static_cast<long>(p.size()), p.volume_fraction());
   for (int w = 0; w < 6; ++w)
     std::fprintf(stderr, " %s=%.10g%s", dem::kWallNames[w], im.engine.origin[w].empty() ? fields[w].forces.sum() : sums[w].signed_sum,
@@ -169,6 +174,7 @@ void add_lammps(CLI::App* imp) {
     im.packing.seed = seed;
     im.engine = std::move(li.contacts);
     im.parameters["dump"] = a->dump;
+    im.input_files = {a->dump};
     im.inputs = {{"dump", a->dump}, {"walls", a->scene.empty() ? a->walls : "scene"}, {"kn", im.kn},
                  {"wall_columns", a->columns}, {"scene", a->scene}, {"seed", seed}};
     write_import(im, a->out);
@@ -214,6 +220,7 @@ void add_liggghts(CLI::App* imp) {
     im.packing.seed = a->seed;
     im.parameters["dump"] = a->dump;
     if (!a->contacts.empty()) im.parameters["wall_contacts"] = a->contacts;
+    im.input_files = {a->dump, a->contacts};
     im.inputs = {{"dump", a->dump}, {"wall_contacts", a->contacts}, {"wall_meshes", a->meshes},
                  {"contact_keywords", a->keywords}, {"walls", a->walls}, {"kn", a->kn}, {"seed", a->seed}};
     write_import(im, a->out);
@@ -248,6 +255,7 @@ void add_mercurydpm(CLI::App* imp) {
     im.engine = std::move(mi.contacts);
     im.parameters["fstat"] = a->fstat;
     im.parameters["data"] = a->data;
+    im.input_files = {a->fstat, a->data};
     im.parameters["time"] = g17(mi.time);
     Json idx;
     for (int w = 0; w < 6; ++w) idx[dem::kWallNames[w]] = mi.wall_index[w];

@@ -1,6 +1,7 @@
 #include "src/cli/dem_options.h"
 
 #include "dem/contact_law_table.h"
+#include "src/cli/options.h"
 
 namespace granforce::cli {
 
@@ -16,7 +17,7 @@ void add_scene_options(CLI::App* c, dem::DemOptions& o) {
   c->add_option("--restitution", o.law.restitution, "restitution coefficient of the smallest pair")->capture_default_str();
   c->add_option("--protocol", o.protocol, "compression: growth | pressure")->capture_default_str();
   c->add_option("--pressure", o.pressure, "pressure protocol: servo target pressure (0: move walls to L(ν))")->capture_default_str();
-  c->add_option("--seed", o.seed, "master seed")->capture_default_str();
+  c->add_option("--seed", o.seed, "master seed")->capture_default_str()->check(seed_check());
   c->add_option("--epsilon", o.epsilon, "static when Ekin/Epot <= epsilon")->capture_default_str();
   c->add_option("--dt", o.dt, "timestep (default t_c/50 of the smallest pair)");
   c->add_option("--dt-fraction", o.dt_fraction, "default dt = t_c / this")->capture_default_str();
