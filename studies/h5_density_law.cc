@@ -1,20 +1,34 @@
-// H5 density and contact law: how do the force PDF (the paper's Table 1), the exponents and the
-// correlations change with the volume fraction ν and with the contact law?
+// H5 density, polydispersity and contact law: the paper's Table 1 from our DEM — which radius ratio
+// and which fit method reproduce it — and how the exponents and correlations change with ν and law.
 //
-// Provenance: DEM packings (dem::make_packing: growth protocol, FIRE to Ekin/Epot <= 1e-7, seed
-// --seed, N = 8000 by default as in the paper, --particles to change, 20000 with --scale): linear spring-dashpot at
-// ν in {0.64, 0.66, 0.68, 0.70} (--scale adds 0.72, 0.74), Hertz and hysteretic (Walton-Braun,
-// k2 = 2 k1) at ν = 0.68. Cached in CACHE/dem-*/ (--cache, default OUT).
-// Per packing: the eq. (2) fit and the q-model's C of all wall forces (src/fit fit_dem_directory:
-// each wall normalised by its mean, Poisson deviance, errors from ceres::Covariance) written as the
-// paper's Table 1 (table1.csv, table1.md); s and t at R*_max = 3 (paper estimator, 95 % bootstrap
-// intervals over walls); C(r*) at r* = 1, 2, 4 and the first r* where |1 - C| falls below 0.02.
-// Verdicts: does s differ between the lowest and the highest ν (intervals apart)? Does the fit's d
-// rise with ν, as in the paper's Table 1 (d(ν_max) - d(ν_min) > 2 combined σ)? Do Hertz and
-// hysteretic walls give s and t indistinguishable from the linear law at ν = 0.68?
+// The deciding experiment (issue 12): radius ratio r_max/r_min = 3 (the paper's own
+// polydispersity) at ν ∈ {0.64, 0.66, 0.68, 0.70, 0.80} (--nu), --seeds seeds each (default 4:
+// seeds --seed … --seed+3), N = 8000 (20000 with --scale, --particles to change); ratio 2 (the
+// DEM's default) at ν ∈ {0.64, 0.66, 0.68, 0.70} (--nu-ratio2) with as many seeds is the
+// comparison. Ratio-3 packings grow over --growth-steps steps (default 10000: at the DEM's default
+// of 2500 the growth at ratio 3 overlaps beyond r_min; set 0 for the DEM's own default once it
+// derives the schedule from the radius range). Wall forces of all seeds of one (ν, ratio) are
+// pooled (each wall normalised by its mean) and fitted by both methods (src/fit fit_table):
+// Poisson deviance (ours) and unweighted least squares on bin midpoints (the paper's method), with
+// the q-model's C from the same forces and the raw ⟨f²⟩/⟨f⟩². A (ν, ratio) whose packing cannot
+// be made is a failed row with the DEM's reason (later seeds of it are not tried); failures are
+// cached like packings (CACHE/ratio3/<tag>.failed.json).
+// Verdicts: (1) does ratio 3 close the ⟨f²⟩/⟨f⟩² gap to the paper (within the paper's error,
+// propagated from its row e, plus 2σ of ours over packings)? (2) do the ratio-3 LSQ parameters
+// fall within the paper's Table 1 errors (|ours − paper| ≤ e_high·|paper| for a, b, c, d), row by
+// row? (3) which of the paper's rows are inconsistent with every one of our ratio-3 LSQ rows (each
+// parameter within 2 combined σ: the paper's e_high and ours), and by how much?
+// Also per seed-1 packing of each series and of Hertz and hysteretic (Walton-Braun, k2 = 2 k1) at
+// ν = 0.68, ratio 2: s and t at R*_max = 3 (paper estimator, 95 % bootstrap intervals over walls),
+// C(r*) at r* = 1, 2, 4 and the first r* where |1 − C| falls below 0.02; verdicts: does s differ
+// between the lowest and highest ν, does d rise with ν, are Hertz and hysteretic walls
+// indistinguishable from the linear law.
+// Provenance: dem::make_packing (growth protocol, FIRE to Ekin/Epot ≤ 1e-7), cached in
+// CACHE/dem-*/ (ratio 2) and CACHE/ratio3/dem-*/ (--cache, default OUT).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "src/atomic_file.h"
@@ -27,6 +41,7 @@
 #include "studies/support/study_packings.h"
 
 using namespace granforce;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -36,79 +51,262 @@ void write_text(const std::string& path, const std::string& text) {
 
 bool overlap(const ExponentEstimate& a, const ExponentEstimate& b) { return a.ci_low <= b.ci_high && b.ci_low <= a.ci_high; }
 
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// One attempted packing: made (p) or failed (why).
+struct Attempt {
+  double ratio = 2, nu = 0;
+  std::uint64_t seed = 1;
+  std::string law = "lsd";
+  bool ok = false;
+  std::string why;
+  studies::StudyPacking p;
+};
+
+// The packing of o under parent, or the cached or new failure (NumericalError of the DEM).
+Attempt attempt_packing(const std::string& parent, const dem::DemOptions& o) {
+  Attempt a;
+  a.ratio = o.radius_ratio;
+  a.nu = o.volume_fraction;
+  a.seed = o.seed;
+  a.law = o.law.law;
+  const std::string marker = (fs::path(parent) / (studies::packing_tag(o) + ".failed.json")).string();
+  const Json key = studies::packing_key(o);
+  {
+    std::ifstream in(marker);
+    const Json j = in ? Json::parse(in, nullptr, false) : Json();
+    if (in && !j.is_discarded() && j.contains("study_inputs") && j["study_inputs"] == key) {
+      a.why = j["reason"].get<std::string>();
+      std::fprintf(stderr, "packing: cached failure %s: %s\n", marker.c_str(), a.why.c_str());
+      return a;
+    }
+  }
+  try {
+    a.p = studies::study_packing(parent, o);
+    a.ok = true;
+    fs::remove(marker);
+  } catch (const NumericalError& e) {
+    a.why = e.what();
+    std::fprintf(stderr, "packing: FAILED (ratio %g, nu %.2f, seed %llu): %s\n", o.radius_ratio, o.volume_fraction,
+                 static_cast<unsigned long long>(o.seed), a.why.c_str());
+    ensure_directory(parent);
+    write_json(marker, Json{{"study_inputs", key}, {"reason", a.why}});
+  }
+  return a;
+}
+
+const fit::TableRow* find_row(const std::vector<fit::TableRow>& rows, double ratio, double nu, fit::FitMethod m) {
+  for (const auto& r : rows)
+    if (std::abs(r.radius_ratio - ratio) < 1e-6 && std::abs(r.volume_fraction - nu) < 0.005 && r.method == m) return &r;
+  return nullptr;
+}
+
+std::string units(const fit::TableRow& r) {
+  return std::to_string(r.n_packings) + " packings, " + std::to_string(r.n_forces) + " wall forces";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"H5: force PDF fits (Table 1), exponents and correlations against ν and contact law"};
-  std::string out = "out/h5_density_law", cache, forces = "walls";
+  CLI::App app{"H5: Table 1 at the paper's radius ratio with both fit methods; exponents and correlations against ν and law"};
+  std::string out = "out/h5_density_law", cache, forces_name = "wall";
   std::uint64_t seed = 1;
-  int threads = 2, bootstrap = 1000;
-  long particles = 0;
+  int threads = 2, bootstrap = 1000, n_seeds = 4;
+  long particles = 0, growth_steps = 10000;
   bool scale = false;
-  std::vector<double> nus;
+  std::vector<double> nus3{0.64, 0.66, 0.68, 0.70, 0.80}, nus2{0.64, 0.66, 0.68, 0.70};
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--cache", cache, "where packings are cached (default: --out)");
-  app.add_option("--seed", seed, "DEM, fit and bootstrap seed")->capture_default_str();
+  app.add_option("--seed", seed, "first DEM seed; fit and bootstrap seed")->capture_default_str();
+  app.add_option("--seeds", n_seeds, "seeds per (ν, radius ratio)")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--particles", particles, "N per packing (default 8000; 20000 with --scale)");
-  app.add_option("--nu", nus, "volume fractions of the linear-law series");
-  app.add_option("--forces", forces, "forces fitted: walls, bulk or both")->capture_default_str();
+  app.add_option("--nu", nus3, "volume fractions at radius ratio 3")->capture_default_str();
+  app.add_option("--nu-ratio2", nus2, "volume fractions at radius ratio 2 (the comparison)")->capture_default_str();
+  app.add_option("--growth-steps", growth_steps, "growth steps of the ratio-3 packings (0: the DEM's default)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--forces", forces_name, "forces fitted: wall, bulk or both")->capture_default_str();
   app.add_option("--bootstrap", bootstrap, "resamples of the exponent intervals")->capture_default_str();
-  app.add_flag("--scale", scale, "bigger run: N = 20000, ν up to 0.74");
+  app.add_flag("--scale", scale, "bigger run: N = 20000");
   CLI11_PARSE(app, argc, argv);
   try {
+    const fit::ForceSet forces = fit::parse_force_set(forces_name);
+    if (nus3.empty() || nus2.empty()) throw InputError("--nu, --nu-ratio2: need at least one volume fraction each");
     if (cache.empty()) cache = out;
     if (particles == 0) particles = scale ? 20000 : 8000;
-    if (nus.empty()) nus = scale ? std::vector<double>{0.64, 0.66, 0.68, 0.70, 0.72, 0.74} : std::vector<double>{0.64, 0.66, 0.68, 0.70};
     ensure_directory(out);
-    StudyReport report("h5_density_law", "H5: density and contact law",
-                       "The force PDF sharpens with ν (the paper's Table 1: d grows), while the exponents and "
-                       "correlations depend little on ν and on the contact law.");
-    struct Run { std::string label, law; double nu_target; studies::StudyPacking p; };
-    std::vector<Run> runs;
-    auto make = [&](const std::string& law, double nu) {
+    StudyReport report("h5_density_law", "H5: Table 1 at the paper's polydispersity; density and contact law",
+                       "At the paper's radius ratio 3 and with the paper's fit method (least squares on bin midpoints) "
+                       "our wall forces reproduce Table 1 within its errors; at ratio 2 and with Poisson ML they do not. "
+                       "The exponents and correlations depend little on ν and on the contact law.");
+
+    // Packings.
+    auto options = [&](const std::string& law, double ratio, double nu, std::uint64_t s) {
       dem::DemOptions o;
       o.particles = particles;
       o.volume_fraction = nu;
+      o.radius_ratio = ratio;
+      if (ratio != 2.0) o.growth_steps = growth_steps;
       o.law.law = law;
-      o.seed = seed;
+      o.seed = s;
       o.threads = threads;
-      char b[64];
-      std::snprintf(b, sizeof b, "%s ν=%.2f", law.c_str(), nu);
-      runs.push_back({b, law, nu, studies::study_packing(cache, o)});
+      return o;
     };
-    for (double nu : nus) make("lsd", nu);
-    make("hertz", 0.68);
-    make("hysteretic", 0.68);
+    std::vector<Attempt> attempts;
+    auto series = [&](double ratio, const std::vector<double>& nus, const std::string& parent) {
+      for (double nu : nus)
+        for (int k = 0; k < n_seeds; ++k) {
+          attempts.push_back(attempt_packing(parent, options("lsd", ratio, nu, seed + static_cast<std::uint64_t>(k))));
+          if (!attempts.back().ok) break;  // later seeds of a (ν, ratio) that cannot be made are not tried
+        }
+    };
+    series(3.0, nus3, (fs::path(cache) / "ratio3").string());
+    series(2.0, nus2, cache);
+    std::vector<Attempt> laws;
+    for (const char* law : {"hertz", "hysteretic"}) laws.push_back(attempt_packing(cache, options(law, 2.0, 0.68, seed)));
 
-    // Table 1.
+    // Table 1: both methods, seeds pooled per (ν, ratio).
     fit::PdfFitOptions fo;
     fo.seed = seed;
-    std::vector<fit::TableRow> table;
-    for (const auto& r : runs) {
-      std::fprintf(stderr, "h5: fitting %s\n", r.label.c_str());
-      table.push_back(fit::fit_dem_directory(r.p.dir, forces, fo));
+    std::vector<fit::PackingForces> pf;
+    Json failed = Json::array();
+    std::ostringstream fail_md;
+    for (const auto& a : attempts) {
+      if (a.ok) {
+        pf.push_back(fit::read_packing_forces(a.p.dir, forces));
+      } else {
+        failed.push_back({{"radius_ratio", a.ratio}, {"volume_fraction", a.nu}, {"seed", a.seed}, {"reason", a.why}});
+        fail_md << "| " << fmt("%.2f", a.nu) << " | " << fmt("%g", a.ratio) << " | " << a.seed << " | " << a.why << " |\n";
+      }
     }
-    fit::write_table_csv(out + "/table1.csv", table);
-    fit::write_table_markdown(out + "/table1.md", table, forces);
+    const std::vector<fit::FitMethod> methods{fit::FitMethod::poisson, fit::FitMethod::lsq};
+    const std::vector<fit::TableRow> table = fit::fit_table(pf, methods, forces, fo, true);
+    fit::write_table_csv(out + "/table.csv", table, fo);
+    fit::write_table_markdown(out + "/table.md", table, fo);
 
-    // Exponents and correlations.
-    AnalysisOptions a;
-    a.bootstrap = bootstrap;
-    a.seed = seed;
+    // Raw moments per packing.
+    std::ostringstream moments;
+    moments << "# <f^2>/<f>^2 of each packing's wall forces (each wall normalised by its mean)\nradius_ratio,nu,n_forces,moment_ratio,dir\n";
+    Json jm = Json::array();
+    for (const auto& p : pf) {
+      const auto m = fit::moment_ratio({p.forces});
+      moments << p.radius_ratio << ',' << p.volume_fraction << ',' << p.forces.size() << ',' << fmt("%.6g", m.value) << ',' << p.dir << '\n';
+      jm.push_back({{"dir", p.dir}, {"radius_ratio", p.radius_ratio}, {"volume_fraction", p.volume_fraction},
+                    {"n_forces", p.forces.size()}, {"moment_ratio", m.value}});
+    }
+    write_text(out + "/moments_by_packing.csv", moments.str());
+
+    report.paragraph("Table 1 from our packings (wall forces, seeds pooled per (ν, radius ratio); both fit methods; "
+                     "the paper's row and our distance from it in the paper's error units below each group). " +
+                     std::to_string(pf.size()) + " packings of N = " + std::to_string(particles) + ".");
+    report.table(fit::table_markdown(table, fo));
+    if (!failed.empty())
+      report.paragraph("Packings that could not be made (recorded as failed rows; later seeds not tried):\n\n"
+                       "| ν | r_max/r_min | seed | reason |\n|---|---|---|---|\n" + fail_md.str());
+
+    // Verdict 1: the moment gap.
+    {
+      bool all_closed = true, any = false;
+      std::string ev;
+      for (double nu : nus3) {
+        const fit::PaperRow* paper = fit::paper_row(nu);
+        const fit::TableRow* r3 = find_row(table, 3.0, nu, fit::FitMethod::lsq);
+        if (!paper) continue;
+        if (!r3) {
+          ev += "ν = " + fmt("%.2f", nu) + ": no ratio-3 packing (failed); ";
+          continue;
+        }
+        any = true;
+        const double gap = r3->moments.value - paper->moment_ratio;
+        const double allowed = paper->moment_ratio_err + 2 * r3->moments.std_error;
+        const bool closed = std::abs(gap) <= allowed;
+        all_closed = all_closed && closed;
+        ev += "ν = " + fmt("%.2f", nu) + ": paper " + fmt("%.3f", paper->moment_ratio) + " ± " +
+              fmt("%.3f", paper->moment_ratio_err) + ", ratio 3 " + fmt("%.3f", r3->moments.value) + " ± " +
+              fmt("%.3f", r3->moments.std_error) + " (" + units(*r3) + ")";
+        if (const fit::TableRow* r2 = find_row(table, 2.0, nu, fit::FitMethod::lsq)) {
+          const double full = paper->moment_ratio - r2->moments.value;
+          ev += ", ratio 2 " + fmt("%.3f", r2->moments.value) + " ± " + fmt("%.3f", r2->moments.std_error) + " (" +
+                std::to_string(r2->n_packings) + " packings): ratio 3 closes " +
+                fmt("%.0f", 100 * (r3->moments.value - r2->moments.value) / full) + " % of the gap";
+        }
+        ev += closed ? " — closed; " : " — gap " + fmt("%+.3f", gap) + " > allowed " + fmt("%.3f", allowed) + "; ";
+      }
+      report.verdict("Does radius ratio 3 close the ⟨f²⟩/⟨f⟩² gap to the paper (|ours − paper| ≤ the paper's error "
+                     "propagated from row e, plus 2σ of ours over packings) at every ν?",
+                     any && all_closed, ev);
+    }
+    // Verdict 2: LSQ parameters within the paper's errors, row by row.
+    {
+      bool all_within = true, any = false;
+      std::string ev;
+      for (double ratio : {3.0, 2.0})
+        for (const auto& r : table) {
+          if (r.method != fit::FitMethod::lsq || std::abs(r.radius_ratio - ratio) > 1e-6) continue;
+          const fit::PaperRow* paper = fit::paper_row(r.volume_fraction);
+          if (!paper) continue;
+          const auto z = fit::paper_distance(r, *paper);
+          bool within = true;
+          for (double x : z) within = within && std::abs(x) <= 1;
+          if (ratio == 3.0) any = true, all_within = all_within && within;
+          ev += "ratio " + fmt("%g", ratio) + ", ν = " + fmt("%.2f", r.volume_fraction) + " (" + units(r) +
+                "): distance a " + fmt("%+.2f", z[0]) + ", b " + fmt("%+.2f", z[1]) + ", c " + fmt("%+.2f", z[2]) +
+                ", d " + fmt("%+.2f", z[3]) + (within ? " — within; " : " — outside; ");
+        }
+      report.verdict("Do the ratio-3 LSQ (paper's method) parameters fall within the paper's Table 1 errors, row by row "
+                     "(|ours − paper| ≤ e_high·|paper| for each of a, b, c, d; ratio 2 listed for comparison)?",
+                     any && all_within, ev);
+    }
+    // Verdict 3: the paper's rows that none of our packings matches.
+    {
+      std::string ev, inconsistent;
+      for (const auto& paper : fit::paper_rows()) {
+        const fit::TableRow* best = nullptr;
+        double best_d = INFINITY;
+        for (const auto& r : table)
+          if (r.method == fit::FitMethod::lsq && std::abs(r.radius_ratio - 3.0) < 1e-6) {
+            const double d = fit::paper_combined_distance(r, paper);
+            if (d < best_d) best_d = d, best = &r;
+          }
+        if (!best) continue;
+        ev += "paper ν = " + fmt("%.2f", paper.nu) + ": closest ours ν = " + fmt("%.2f", best->volume_fraction) +
+              " at " + fmt("%.2f", best_d) + " combined σ (worst parameter); ";
+        if (best_d > 2) inconsistent += (inconsistent.empty() ? "" : ", ") + fmt("%.2f", paper.nu) + " (" + fmt("%.1f", best_d) + " σ)";
+      }
+      report.verdict("Is any of the paper's rows inconsistent with every one of our ratio-3 LSQ rows (some parameter "
+                     "more than 2 combined σ away, σ² = (e_high·paper)² + ours²)?",
+                     !inconsistent.empty(),
+                     (inconsistent.empty() ? std::string("none") : "inconsistent: " + inconsistent) + ". " + ev);
+    }
+
+    // Exponents and correlations of the seed-1 packing of each series and of each law.
+    std::vector<const Attempt*> runs;
+    for (const auto& a : attempts)
+      if (a.ok && a.seed == seed) runs.push_back(&a);
+    for (const auto& a : laws)
+      if (a.ok) runs.push_back(&a);
+      else report.paragraph("Packing " + a.law + " at ν = 0.68 failed: " + a.why);
+    AnalysisOptions ao;
+    ao.bootstrap = bootstrap;
+    ao.seed = seed;
     std::vector<ExponentScanRow> scan;
     std::ostringstream corr, summary;
-    summary << "# label,law,nu,n_delta,n_delta_low,n_delta_high,sigma_r,sigma_r_low,sigma_r_high,one_minus_c_r1,"
-               "one_minus_c_r2,one_minus_c_r4,decay_r,d,d_err,C,C_err\n";
+    summary << "# label,law,radius_ratio,nu,n_delta,n_delta_low,n_delta_high,sigma_r,sigma_r_low,sigma_r_high,one_minus_c_r1,"
+               "one_minus_c_r2,one_minus_c_r4,decay_r\n";
     Json jr = Json::array();
-    for (size_t i = 0; i < runs.size(); ++i) {
-      const auto& r = runs[i];
-      auto s = exponent_scan(r.p.walls, r.label, {3.0}, {CellEstimator::paper}, a);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const Attempt& r = *runs[i];
+      const std::string label = r.law + " ratio " + fmt("%g", r.ratio) + " ν=" + fmt("%.2f", r.nu);
+      auto s = exponent_scan(r.p.walls, label, {3.0}, {CellEstimator::paper}, ao);
       CorrelationOptions co;
       co.corr_max = 12;
       co.r_max_cells = 3;
       const auto c = correlation_function(r.p.walls, co);
-      corr << "# " << r.label << "\n";
+      corr << "# " << label << "\n";
       double c1 = NAN, c2 = NAN, c4 = NAN, decay = NAN;
       for (const auto& b : c) {
         corr << b.r_star << ',' << b.pairs << ',' << b.c << ',' << b.c_stderr << ',' << 1 - b.c << '\n';
@@ -119,83 +317,81 @@ int main(int argc, char** argv) {
       }
       corr << "\n\n";
       const auto& e = s[0].analysis;
-      const auto& d = table[i].fitted.parameter("d");
-      const auto& C = table[i].qmodel.parameters[0];
-      summary << '"' << r.label << "\"," << r.law << ',' << r.p.volume_fraction << ',' << e.n_delta.value << ','
+      summary << '"' << label << "\"," << r.law << ',' << r.ratio << ',' << r.p.volume_fraction << ',' << e.n_delta.value << ','
               << e.n_delta.ci_low << ',' << e.n_delta.ci_high << ',' << e.sigma_r.value << ',' << e.sigma_r.ci_low << ','
-              << e.sigma_r.ci_high << ',' << c1 << ',' << c2 << ',' << c4 << ',' << decay << ',' << d.value << ','
-              << d.std_error << ',' << C.value << ',' << C.std_error << '\n';
-      if (i + 1 == nus.size()) summary << "\n\n";  // gnuplot block 0: the linear-law series
-      jr.push_back({{"label", r.label}, {"law", r.law}, {"volume_fraction", r.p.volume_fraction}, {"packing", r.p.dir},
-                    {"n_delta", {e.n_delta.value, e.n_delta.ci_low, e.n_delta.ci_high}},
+              << e.sigma_r.ci_high << ',' << c1 << ',' << c2 << ',' << c4 << ',' << decay << '\n';
+      if (i + 1 < runs.size() && (runs[i + 1]->ratio != r.ratio || runs[i + 1]->law != r.law)) summary << "\n\n";
+      jr.push_back({{"label", label}, {"law", r.law}, {"radius_ratio", r.ratio}, {"volume_fraction", r.p.volume_fraction},
+                    {"packing", r.p.dir}, {"n_delta", {e.n_delta.value, e.n_delta.ci_low, e.n_delta.ci_high}},
                     {"sigma_r", {e.sigma_r.value, e.sigma_r.ci_low, e.sigma_r.ci_high}},
-                    {"one_minus_c", {c1, c2, c4}}, {"decay_r_star", decay}, {"fit_d", {d.value, d.std_error}},
-                    {"qmodel_C", {C.value, C.std_error}}, {"fit_trustworthy", table[i].fitted.trustworthy()}});
+                    {"one_minus_c", {c1, c2, c4}}, {"decay_r_star", decay}});
       scan.insert(scan.end(), s.begin(), s.end());
     }
     write_text(out + "/by_packing.csv", summary.str());
     write_text(out + "/correlation.csv", corr.str());
     write_text(out + "/exponents.csv", exponent_scan_csv(scan));
-    report.parameters() = {{"seed", seed}, {"threads", threads}, {"particles", particles}, {"nu", nus},
-                           {"forces", forces}, {"bootstrap", bootstrap}, {"r_max_cells", 3}};
+    report.parameters() = {{"seed", seed}, {"seeds", n_seeds}, {"threads", threads}, {"particles", particles},
+                           {"nu_ratio3", nus3}, {"nu_ratio2", nus2}, {"growth_steps_ratio3", growth_steps},
+                           {"forces", fit::to_string(forces)}, {"bootstrap", bootstrap}, {"r_max_cells", 3},
+                           {"fit_methods", {"poisson", "lsq"}}};
     report.results()["packings"] = jr;
+    report.results()["moments_by_packing"] = jm;
+    report.results()["failed_packings"] = failed;
 
     const std::string head = "set datafile separator ','\nset xlabel 'ν'\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
     render_figure(out, "exponents_vs_nu",
-                  head + "set multiplot layout 1,2\nset ylabel 's'\nplot 'by_packing.csv' index 0 using 3:4:5:6 with yerrorlines title "
-                         "'lsd', '' index 1 using 3:4:5:6 with yerrorbars pt 7 title 'hertz, hysteretic', -2 dt 2 title 'CLT'\n"
-                         "set ylabel 't'\nplot 'by_packing.csv' index 0 using 3:7:8:9 with yerrorlines title 'lsd', '' index 1 "
-                         "using 3:7:8:9 with yerrorbars pt 7 title 'hertz, hysteretic', -1 dt 2 title 'CLT'\nunset multiplot\n");
-    render_figure(out, "fit_vs_nu",
-                  head + "set multiplot layout 1,2\nset ylabel 'd (eq. 2)'\nplot 'by_packing.csv' index 0 using 3:14:15 with "
-                         "yerrorlines title 'lsd'\nset ylabel 'C (q-model)'\nplot 'by_packing.csv' index 0 using 3:16:17 with "
-                         "yerrorlines title 'lsd'\nunset multiplot\n");
+                  head + "set multiplot layout 1,2\nset ylabel 's'\nplot 'by_packing.csv' index 0 using 4:5:6:7 with yerrorlines title "
+                         "'lsd ratio 3', '' index 1 using 4:5:6:7 with yerrorlines title 'lsd ratio 2', -2 dt 2 title 'CLT'\n"
+                         "set ylabel 't'\nplot 'by_packing.csv' index 0 using 4:8:9:10 with yerrorlines title 'lsd ratio 3', '' index 1 "
+                         "using 4:8:9:10 with yerrorlines title 'lsd ratio 2', -1 dt 2 title 'CLT'\nunset multiplot\n");
     std::string pc = "set datafile separator ','\nset logscale y\nset xlabel 'r^*'\nset ylabel '1 - C(r^*)'\nplot ";
-    for (size_t i = 0; i < runs.size(); ++i)
+    for (std::size_t i = 0; i < runs.size(); ++i)
       pc += (i ? ", " : "") + std::string("'correlation.csv' index ") + std::to_string(i) +
-            " using 1:($5 > 0 ? $5 : 1/0) with linespoints title '" + runs[i].label + "'";
+            " using 1:($5 > 0 ? $5 : 1/0) with linespoints title '" + runs[i]->law + " " + fmt("%g", runs[i]->ratio) + " " +
+            fmt("%.2f", runs[i]->nu) + "'";
     render_figure(out, "correlation_vs_nu", pc + "\n", 800, 500);
-    {
-      std::string order = "Fit table (eq. 2 and q-model, all wall forces; the paper's Table 1 below it). Rows in order:";
-      for (size_t i = 0; i < runs.size(); ++i)
-        order += std::string(i ? "," : "") + " " + runs[i].label + (table[i].fitted.trustworthy() ? "" : " (fit not trustworthy)");
-      report.paragraph(order + ".");
-    }
-    {
-      std::ifstream t(out + "/table1.md");
-      std::stringstream ss;
-      ss << t.rdbuf();
-      report.paragraph(ss.str());
-    }
-    report.figure("fit_vs_nu.png", "Fitted d (eq. 2) and q-model C against ν (linear law), 1σ errors");
-    report.figure("exponents_vs_nu.png", "s and t against ν (paper estimator, R*_max = 3, 95 % CIs)");
-    report.figure("correlation_vs_nu.png", "1 - C(r*) per packing");
+    report.figure("exponents_vs_nu.png", "s and t against ν (paper estimator, R*_max = 3, 95 % CIs; seed-1 packings)");
+    report.figure("correlation_vs_nu.png", "1 - C(r*) per packing (seed 1)");
     report.table(exponent_scan_markdown(scan));
 
-    // Verdicts.
-    const size_t lo = 0, hi = nus.size() - 1;
-    const auto &s_lo = scan[lo].analysis.n_delta, &s_hi = scan[hi].analysis.n_delta;
-    report.verdict("Does s differ between ν = " + std::to_string(nus[lo]).substr(0, 4) + " and ν = " + std::to_string(nus[hi]).substr(0, 4) +
-                       " (95 % intervals apart)?",
-                   !overlap(s_lo, s_hi), "s = " + format_estimate(s_lo) + " and " + format_estimate(s_hi));
-    const auto &d_lo = table[lo].fitted.parameter("d"), &d_hi = table[hi].fitted.parameter("d");
-    const double dd = d_hi.value - d_lo.value, sd = std::hypot(d_lo.std_error, d_hi.std_error);
-    char ev[200];
-    std::snprintf(ev, sizeof ev, "d = %.4g ± %.2g at ν = %.3f, %.4g ± %.2g at ν = %.3f: difference %.3g σ", d_lo.value, d_lo.std_error,
-                  runs[lo].p.volume_fraction, d_hi.value, d_hi.std_error, runs[hi].p.volume_fraction, dd / sd);
-    report.verdict("Does the fit's d rise with ν as in the paper's Table 1 (by more than 2 combined σ)?", std::isfinite(sd) && dd > 2 * sd,
-                   std::string(ev) + (table[lo].fitted.trustworthy() && table[hi].fitted.trustworthy()
-                                          ? "; both fits trustworthy"
-                                          : "; at least one of the two fits is not trustworthy (see table1.md), so its σ is not reliable"));
-    size_t ref = 0;
-    for (size_t i = 0; i < nus.size(); ++i)
-      if (std::abs(nus[i] - 0.68) < 1e-9) ref = i;
-    for (size_t i = nus.size(); i < runs.size(); ++i) {
+    // Exponent verdicts on the ratio-2 series (seed 1) and the pooled Poisson d.
+    std::vector<std::size_t> lsd2;
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      if (runs[i]->law == "lsd" && runs[i]->ratio == 2.0) lsd2.push_back(i);
+    if (lsd2.size() >= 2) {
+      const auto &s_lo = scan[lsd2.front()].analysis.n_delta, &s_hi = scan[lsd2.back()].analysis.n_delta;
+      report.verdict("Does s differ between ν = " + fmt("%.2f", runs[lsd2.front()]->nu) + " and ν = " +
+                         fmt("%.2f", runs[lsd2.back()]->nu) + " (ratio 2, seed 1; 95 % intervals apart)?",
+                     !overlap(s_lo, s_hi), "s = " + format_estimate(s_lo) + " and " + format_estimate(s_hi));
+    }
+    for (double ratio : {3.0, 2.0}) {
+      const fit::TableRow *lo = nullptr, *hi = nullptr;
+      for (const auto& r : table)
+        if (r.method == fit::FitMethod::poisson && std::abs(r.radius_ratio - ratio) < 1e-6 && r.volume_fraction <= 0.705) {
+          if (!hi || r.volume_fraction > hi->volume_fraction) hi = &r;
+          if (!lo || r.volume_fraction < lo->volume_fraction) lo = &r;
+        }
+      if (!lo || lo == hi) continue;
+      const auto &d_lo = lo->fitted.parameter("d"), &d_hi = hi->fitted.parameter("d");
+      const double dd = d_hi.value - d_lo.value, sd = std::hypot(d_lo.std_error, d_hi.std_error);
+      report.verdict("Does the Poisson fit's d rise with ν (ratio " + fmt("%g", ratio) + ", seeds pooled, by more than 2 combined σ)?",
+                     std::isfinite(sd) && dd > 2 * sd,
+                     "d = " + fmt("%.4g", d_lo.value) + " ± " + fmt("%.2g", d_lo.std_error) + " at ν = " +
+                         fmt("%.3f", lo->volume_fraction) + ", " + fmt("%.4g", d_hi.value) + " ± " + fmt("%.2g", d_hi.std_error) +
+                         " at ν = " + fmt("%.3f", hi->volume_fraction) + ": difference " + fmt("%.3g", dd / sd) + " σ" +
+                         (lo->fitted.trustworthy() && hi->fitted.trustworthy() ? "; both fits trustworthy"
+                                                                                 : "; at least one fit not trustworthy (table.md)"));
+    }
+    std::size_t ref = runs.size();
+    for (std::size_t i : lsd2)
+      if (std::abs(runs[i]->nu - 0.68) < 1e-9) ref = i;
+    for (std::size_t i = 0; ref < runs.size() && i < runs.size(); ++i) {
+      if (runs[i]->law == "lsd") continue;
       const auto &x = scan[i].analysis, &y = scan[ref].analysis;
-      report.verdict("Are " + runs[i].law + " walls' s and t indistinguishable from the linear law's at ν = 0.68 (intervals overlap)?",
+      report.verdict("Are " + runs[i]->law + " walls' s and t indistinguishable from the linear law's at ν = 0.68, ratio 2 (intervals overlap)?",
                      overlap(x.n_delta, y.n_delta) && overlap(x.sigma_r, y.sigma_r),
-                     runs[i].law + ": s = " + format_estimate(x.n_delta) + ", t = " + format_estimate(x.sigma_r) + "; " + runs[ref].label +
-                         ": s = " + format_estimate(y.n_delta) + ", t = " + format_estimate(y.sigma_r));
+                     runs[i]->law + ": s = " + format_estimate(x.n_delta) + ", t = " + format_estimate(x.sigma_r) +
+                         "; lsd: s = " + format_estimate(y.n_delta) + ", t = " + format_estimate(y.sigma_r));
     }
     report.write(out);
     std::fprintf(stderr, "h5: wrote %s/report.md\n", out.c_str());
