@@ -125,8 +125,8 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", n_seeds, "seeds per (ν, radius ratio)")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "DEM threads")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--particles", particles, "N per packing (default 8000; 20000 with --scale)");
-  app.add_option("--nu", nus3, "volume fractions at radius ratio 3")->capture_default_str();
-  app.add_option("--nu-ratio2", nus2, "volume fractions at radius ratio 2 (the comparison)")->capture_default_str();
+  app.add_option("--nu", nus3, "volume fractions at radius ratio 3")->capture_default_str()->delimiter(',');
+  app.add_option("--nu-ratio2", nus2, "volume fractions at radius ratio 2 (the comparison)")->capture_default_str()->delimiter(',');
   app.add_option("--growth-steps", growth_steps, "growth steps of the ratio-3 packings (0: the DEM's default)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--forces", forces_name, "forces fitted: wall, bulk or both")->capture_default_str();

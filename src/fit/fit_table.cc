@@ -144,12 +144,11 @@ double read_radius_ratio(const std::string& dir) {
   return walls.empty() ? kNaN : ratio_from_wall(read_field_csv(walls[0]));
 }
 
-PackingForces read_packing_forces(const std::string& dir, ForceSet forces) {
+namespace {
+// The forces of dir into p (each file normalised by its mean, then the set by its mean); the
+// radius ratio from the wall files where p does not know it yet.
+void collect_forces(const std::string& dir, ForceSet forces, PackingForces& p) {
   if (!fs::is_directory(dir)) throw InputError(dir + ": not a directory");
-  PackingForces p;
-  p.dir = dir;
-  p.volume_fraction = read_volume_fraction(dir);
-  p.radius_ratio = ratio_from_summary(read_summary(dir));
   if (forces != ForceSet::bulk) {
     const auto paths = wall_files(dir);
     if (paths.empty()) throw InputError(dir + ": no wall-*.csv files");
@@ -167,9 +166,28 @@ PackingForces read_packing_forces(const std::string& dir, ForceSet forces) {
     p.forces.insert(p.forces.end(), f.begin(), f.end());
     ++p.n_files;
   }
-  if (std::isnan(p.radius_ratio) && forces == ForceSet::bulk) p.radius_ratio = read_radius_ratio(dir);
   p.forces = normalise_by_mean(p.forces);
+}
+}  // namespace
+
+PackingForces read_packing_forces(const std::string& dir, ForceSet forces) {
+  if (!fs::is_directory(dir)) throw InputError(dir + ": not a directory");
+  PackingForces p;
+  p.dir = dir;
+  p.volume_fraction = read_volume_fraction(dir);
+  p.radius_ratio = ratio_from_summary(read_summary(dir));
+  collect_forces(dir, forces, p);
+  if (std::isnan(p.radius_ratio) && forces == ForceSet::bulk) p.radius_ratio = read_radius_ratio(dir);
   return p;
+}
+
+std::vector<double> read_dem_forces(const std::string& dir, const std::string& forces, std::size_t* n_files) {
+  PackingForces p;
+  p.dir = dir;
+  p.radius_ratio = kNaN;
+  collect_forces(dir, parse_force_set(forces), p);
+  if (n_files) *n_files = p.n_files;
+  return std::move(p.forces);
 }
 
 MomentRatio moment_ratio(const std::vector<std::vector<double>>& per_packing) {

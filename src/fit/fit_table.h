@@ -35,6 +35,8 @@ struct PackingForces {
   std::size_t n_files = 0;
 };
 PackingForces read_packing_forces(const std::string& dir, ForceSet forces);  // InputError naming the file
+// The forces alone (forces: "wall"/"walls", "bulk" or "both"); n_files, if given, gets the count.
+std::vector<double> read_dem_forces(const std::string& dir, const std::string& forces, std::size_t* n_files);
 double read_volume_fraction(const std::string& dir);
 double read_radius_ratio(const std::string& dir);  // NaN where neither summary.json nor the walls say
 
