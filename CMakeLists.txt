@@ -14,6 +14,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(GRANFORCE_WERROR "Treat warnings as errors" OFF)
 option(GRANFORCE_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 option(GRANFORCE_NATIVE "Optimise for this CPU (-march=native)" OFF)
+option(GRANFORCE_PYTHON "Build the Python module granforce (pybind11, python/)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(GRANFORCE_WERROR)
@@ -67,3 +68,8 @@ add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)
+# The Python module and its pytest suite; not under the sanitizers (an ASan-built module cannot be
+# loaded into an uninstrumented python3).
+if(GRANFORCE_PYTHON AND NOT GRANFORCE_SANITIZE)
+  add_subdirectory(python)
+endif()

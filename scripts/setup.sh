@@ -10,7 +10,8 @@ shift || true
 
 PACKAGES=(build-essential cmake pkg-config git
   libgsl-dev libeigen3-dev libboost-random-dev libboost-math-dev libceres-dev catch2
-  libfftw3-dev libomp-dev libcli11-dev nlohmann-json3-dev gnuplot-nox)
+  libfftw3-dev libomp-dev libcli11-dev nlohmann-json3-dev gnuplot-nox
+  python3-dev pybind11-dev python3-numpy python3-pytest)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
