@@ -1,6 +1,7 @@
 // granforce analyze: pressure-cell statistics, exponents with intervals, and C(r) of pooled walls.
 #include <omp.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
@@ -32,6 +33,71 @@ std::string num(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.10g", v);
   return b;
+}
+
+// The one-screen summary for a person at the end of a run (the JSON has everything; this says
+// what it means): the inputs, the two exponents against the CLT with a verdict from the interval,
+// the cells at both ends of the grid, the reach of the correlation, the outputs and the next step.
+std::string verdict(const ExponentEstimate& e, double clt, int resamples) {
+  if (resamples == 0 || !std::isfinite(e.ci_low) || !std::isfinite(e.ci_high))
+    return "no interval (--bootstrap 0)";
+  if (e.ci_low <= clt && clt <= e.ci_high) return "consistent with the CLT (inside the interval)";
+  // Both CLT exponents are negative: a larger value is a shallower power law.
+  return std::string("differs from the CLT: ") + (e.value > clt ? "shallower" : "steeper") +
+         " (CLT outside the interval)";
+}
+
+void print_summary(const AnalyzeArgs& a, std::size_t walls, const CellAnalysis& res,
+                   const std::vector<CorrelationBin>& corr) {
+  std::printf("\ngranforce analyze: summary\n");
+  std::printf("  input     %zu wall(s), %ld contacts, %ld cell centres; <f> = %.4g, sigma_f/<f> = %.3g\n", walls,
+              res.contacts, res.centres, res.force_mean, res.force_sigma / res.force_mean);
+  std::printf("  cells     %s, R* = %g .. %g step %g (%zu radii), alpha = %g%s\n", a.cells.c_str(), a.r_min, a.r_max,
+              a.r_step, res.radii.size(), a.alpha, a.alpha == 0 ? " (delta_alpha: half range)" : "");
+  std::printf("\n  %-28s %-10s  %-18s %4s  %s\n", "law", "measured", "95 % interval", "CLT", "verdict");
+  const auto row = [&](const char* law, const char* sym, const ExponentEstimate& e, double clt) {
+    char value[32], ci[48];
+    std::snprintf(value, sizeof value, "%s = %.3f", sym, e.value);
+    std::snprintf(ci, sizeof ci, "[%.3f, %.3f]", e.ci_low, e.ci_high);
+    std::printf("  %-28s %-10s  %-18s %4g  %s\n", law, value, ci, clt, verdict(e, clt, res.resamples).c_str());
+  };
+  row("<n> ~ (delta_alpha/mu_P)^s", "s", res.n_delta, -2.0);
+  row("sigma_P/mu_P ~ R*^t", "t", res.sigma_r, -1.0);
+  std::printf("  interval: percentile bootstrap over %ld %s, %d resamples (least squares, too narrow: "
+              "s [%.3f, %.3f], t [%.3f, %.3f])\n",
+              res.resampling_units, res.resampling.c_str(), res.resamples, res.n_delta.lsq_ci_low,
+              res.n_delta.lsq_ci_high, res.sigma_r.lsq_ci_low, res.sigma_r.lsq_ci_high);
+  if (!res.radii.empty()) {
+    std::printf("\n");
+    for (const RadiusStatistics* r : {&res.radii.front(), &res.radii.back()}) {
+      char sigma[48];
+      std::snprintf(sigma, sizeof sigma, "%.3g (CLT %.3g)", r->sigma_rel, r->clt_sigma_rel);
+      std::printf("  R* = %-5g <n> = %-8.4g sigma_P/mu_P = %-18s delta_alpha/mu_P = %.3g (CLT %.3g)\n", r->r_star,
+                  r->mean_n, sigma, r->delta_rel, r->clt_delta_rel);
+    }
+  }
+  // C(r) at the nearest distance, and how many bins stray from "no correlation" (1 - C = 0) by
+  // more than 2 standard errors: about 5 % of them would by chance alone.
+  const CorrelationBin* first = nullptr;
+  int bins = 0, outside = 0;
+  for (const auto& c : corr) {
+    if (c.pairs == 0 || !std::isfinite(c.c) || !std::isfinite(c.c_stderr)) continue;
+    if (!first) first = &c;
+    ++bins;
+    if (std::abs(1 - c.c) > 2 * c.c_stderr) ++outside;
+  }
+  if (first)
+    std::printf("  C(r*)     1 - C = %.3g +- %.2g at r* = %g; |1 - C| > 2 standard errors in %d of %d bins up to "
+                "r* = %g (~5 %% by chance)\n",
+                1 - first->c, first->c_stderr, first->r_star, outside, bins, a.corr_max);
+  std::printf("\n  outputs   %s/: summary.json, cells.csv, correlation.csv%s\n", a.out.c_str(),
+              a.figures ? ", cells.png, correlation.png" : "");
+  std::string files;
+  for (const auto& f : a.files) files += " " + f;
+  if (files.size() > 60) files = " " + a.files.front() + " ... (the same " + std::to_string(a.files.size()) + " files)";
+  std::printf("  next      granforce design-cell%s --tolerance 0.05 --confidence 0.95\n"
+              "            (the cell size for a reading within +-5 %% of the mean pressure, 95 %% of the time)\n",
+              files.c_str());
 }
 
 void run(const AnalyzeArgs& a) {
@@ -152,13 +218,7 @@ plot 'correlation.csv' skip 1 using 1:(abs($5)) with linespoints pt 7 title '|1 
      'correlation.csv' skip 1 using 1:4 with lines dt 2 title 'stderr of C')";
     render_figure(a.out, "correlation", cbody, 700, 500);
   }
-  std::printf("n_delta_exponent %.4f [%.4f, %.4f]  sigma_r_exponent %.4f [%.4f, %.4f]  (%s, %ld centres, "
-              "bootstrap over %ld %s)\n",
-              res.n_delta.value, res.n_delta.ci_low, res.n_delta.ci_high, res.sigma_r.value, res.sigma_r.ci_low,
-              res.sigma_r.ci_high, a.cells.c_str(), res.centres, res.resampling_units, res.resampling.c_str());
-  std::printf("least-squares intervals (same fit, points taken as independent): n_delta [%.4f, %.4f]  "
-              "sigma_r [%.4f, %.4f]\n",
-              res.n_delta.lsq_ci_low, res.n_delta.lsq_ci_high, res.sigma_r.lsq_ci_low, res.sigma_r.lsq_ci_high);
+  print_summary(a, walls.size(), res, corr);
 }
 
 }  // namespace
