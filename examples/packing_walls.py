@@ -4,7 +4,7 @@ paper's Fig. 7) with the CLT line, using the granforce module.
 
     PYTHONPATH=build/python python3 examples/packing_walls.py [--particles N] [--out n_delta.png]
 
-Without matplotlib it prints the table instead of plotting it.
+Without matplotlib (or with --out "") it prints the table instead of plotting it.
 """
 
 import argparse
@@ -18,7 +18,7 @@ parser.add_argument("--particles", type=int, default=2000)
 parser.add_argument("--volume-fraction", type=float, default=0.68)
 parser.add_argument("--seed", type=int, default=1)
 parser.add_argument("--threads", type=int, default=2)
-parser.add_argument("--out", default="n_delta.png")
+parser.add_argument("--out", default="n_delta.png", help='figure file ("": print the table instead)')
 args = parser.parse_args()
 
 packing = gf.make_packing(particles=args.particles, volume_fraction=args.volume_fraction, seed=args.seed,
@@ -39,11 +39,13 @@ print("sigma_P/mu_P ~ R*^t:   t = %.3f  95%% CI [%.3f, %.3f]  (CLT -1)" % (t["va
 
 radii = res["radii"]  # per-R columns, numpy arrays
 try:
+    if not args.out:
+        raise ImportError("no figure asked for")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-except ImportError:
-    print("matplotlib not installed; the table instead:")
+except ImportError as e:
+    print("no figure (%s); the table instead:" % e)
     print("%8s %12s %12s %12s" % ("R*", "<n>", "delta/mu_P", "CLT"))
     for row in zip(radii["r_star"], radii["mean_n"], radii["delta_rel"], radii["clt_delta_rel"]):
         print("%8.3f %12.4g %12.4g %12.4g" % row)

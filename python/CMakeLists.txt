@@ -34,20 +34,25 @@ endforeach()
 add_custom_target(granforce_python_files ALL DEPENDS ${GRANFORCE_PY_COPIES})
 add_dependencies(granforce_python granforce_python_files)
 
-# site-packages of that interpreter under the install prefix (Debian: /usr/local/lib/python3.X/dist-packages).
+# site-packages of that interpreter, relative to the install prefix (so `cmake --install --prefix P`
+# works): Debian's python3 (scheme posix_local) reads local installs from
+# PREFIX/lib/python3.X/dist-packages, elsewhere the interpreter's platlib under PREFIX.
 if(NOT GRANFORCE_PYTHON_INSTALL_DIR)
-  # Debian's python3 (scheme posix_local) reads local installs from PREFIX/lib/python3.X/dist-packages;
-  # its platlib under a given prefix would insert a second "local".
   execute_process(COMMAND ${Python3_EXECUTABLE} -c
-    "import sysconfig; p='${CMAKE_INSTALL_PREFIX}'; print(p + '/lib/python' + sysconfig.get_python_version() + '/dist-packages' if 'posix_local' in sysconfig.get_scheme_names() else sysconfig.get_path('platlib', vars={'platbase': p, 'base': p}))"
+    "import os, sysconfig; print('lib/python' + sysconfig.get_python_version() + '/dist-packages' if 'posix_local' in sysconfig.get_scheme_names() else os.path.relpath(sysconfig.get_path('platlib', vars={'platbase': '/P', 'base': '/P'}), '/P'))"
     OUTPUT_VARIABLE GRANFORCE_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
-set(GRANFORCE_PYTHON_INSTALL_DIR ${GRANFORCE_PYTHON_INSTALL_DIR} CACHE PATH "where cmake --install puts the granforce package")
+set(GRANFORCE_PYTHON_INSTALL_DIR ${GRANFORCE_PYTHON_INSTALL_DIR} CACHE STRING
+  "where cmake --install puts the granforce package (relative: under CMAKE_INSTALL_PREFIX)")
 install(TARGETS granforce_python LIBRARY DESTINATION ${GRANFORCE_PYTHON_INSTALL_DIR}/granforce)
 install(FILES ${GRANFORCE_PY_COPIES} DESTINATION ${GRANFORCE_PYTHON_INSTALL_DIR}/granforce)
 
 # The pytest suite, run by ctest (so by scripts/test.sh and .ci/run); it compares with the program.
 add_test(NAME python_pytest
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+# The example, small and without the figure, so it keeps working.
+add_test(NAME python_example
+  COMMAND ${Python3_EXECUTABLE} ${GRANFORCE_ROOT}/examples/packing_walls.py --particles 300 --out "")
+set_tests_properties(python_example PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 set_tests_properties(python_pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFORCE_BIN=${CMAKE_BINARY_DIR}/bin/granforce;GRANFORCE_TEST_DATA=${GRANFORCE_ROOT}/tests/data")

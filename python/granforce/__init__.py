@@ -86,7 +86,8 @@ def as_field(obj, lx=None, ly=None, r_max=None):
 
 def _fields(fields):
     """(fields, names): one field or a sequence of them; names are the paths where given."""
-    if isinstance(fields, (WallForceField, str, _os.PathLike)) or _is_dataframe_like(fields):
+    if (isinstance(fields, (WallForceField, str, _os.PathLike)) or _is_dataframe_like(fields) or
+            not hasattr(fields, "__iter__")):
         fields = [fields]
     out, names = [], []
     for i, f in enumerate(fields):
@@ -210,8 +211,47 @@ def read_packing(directory):
     return {"walls": walls, "summary": summary}
 
 
+def _files_in(directory):
+    """The CLI's --from DIR: its wall-*.csv, or every *.csv when there is none, sorted."""
+    csv = sorted(n for n in _os.listdir(directory) if n.endswith(".csv"))
+    walls = [n for n in csv if n.startswith("wall-")]
+    use = walls or csv
+    if not use:
+        raise InputError("--from " + directory + ": no wall field CSV files (wall-*.csv or *.csv)")
+    return [_os.path.join(directory, n) for n in use]
+
+
 def _walls_of(fields):
     """A packing dict (make_packing, read_packing) stands for its walls."""
     if isinstance(fields, dict) and "walls" in fields:
         return list(fields["walls"].values())
     return fields
+
+
+def analyze(fields, *, r_min=1.0, r_max=10.0, r_step=0.25, alpha=0.0, cells="paper", bootstrap=1000, seed=1,
+            corr_bin=0.5, corr_max=20.0, threads=0):
+    """Pressure-cell statistics, exponents with intervals and C(r) of pooled walls, as
+    ``granforce analyze`` (same options and defaults). ``fields``: a field, a path, a DataFrame, a
+    list of them, or a packing (make_packing, read_packing). Returns the content of the CLI's
+    summary.json (without "outputs"); ``radii`` and ``correlation`` are dicts of numpy columns."""
+    walls, names = _fields(_walls_of(fields))
+    return _columns(_core.analyze(walls, names, float(r_min), float(r_max), float(r_step), float(alpha), cells,
+                                  int(bootstrap), int(seed), float(corr_bin), float(corr_max), int(threads)))
+
+
+def design_cell(fields=None, *, model=None, params=None, lx=80.0, ly=80.0, radius_ratio=2.0, realisations=10,
+                tolerance=0.05, confidence=0.95, r_min=1.0, r_max=10.0, r_step=0.25, cells="paper",
+                bootstrap=1000, seed=1):
+    """The pressure-cell size for a reading within +-tolerance of the mean pressure with the given
+    confidence, as ``granforce design-cell``: from fields (a field, path, DataFrame, list, a packing
+    or a packing directory: the CLI's --from DIR) or from a model on RSA walls (``model="qmodel",
+    params={"C": 1.8}``). Returns the content of the CLI's summary.json."""
+    walls, names = [], []
+    if fields is not None:
+        if isinstance(fields, (str, _os.PathLike)) and _os.path.isdir(_os.fspath(fields)):
+            fields = _files_in(_os.fspath(fields))
+        walls, names = _fields(_walls_of(fields))
+    plist = ["%s=%s" % (k, _param_string(v)) for k, v in (params or {}).items()]
+    return _columns(_core.design_cell(walls, names, model or "", plist, float(lx), float(ly), float(radius_ratio),
+                                      int(realisations), float(tolerance), float(confidence), float(r_min),
+                                      float(r_max), float(r_step), cells, int(bootstrap), int(seed)))

@@ -286,16 +286,20 @@ def test_bad_arrays_raise():
 # ---- reproducible under a seed
 
 def test_same_seed_same_results(fields):
-    a = gf.analyze(fields, r_max=4, bootstrap=100, seed=8)
-    b = gf.analyze(fields, r_max=4, bootstrap=100, seed=8)
-    c = gf.analyze(fields, r_max=4, bootstrap=100, seed=9)
+    # One wall: the bootstrap resamples its spatial blocks (three walls have only 10 distinct
+    # resamples, so their percentile interval rarely moves with the seed).
+    a = gf.analyze(fields[0], r_max=4, bootstrap=100, seed=8)
+    b = gf.analyze(fields[0], r_max=4, bootstrap=100, seed=8)
+    c = gf.analyze(fields[0], r_max=4, bootstrap=100, seed=9)
     assert a["n_delta_exponent"] == b["n_delta_exponent"]
+    assert all(np.array_equal(a["radii"][k], b["radii"][k]) for k in a["radii"])
     # Another seed draws other bootstrap resamples: the point estimate stays, the interval moves.
     assert a["n_delta_exponent"]["value"] == c["n_delta_exponent"]["value"]
     assert a["n_delta_exponent"]["ci_low"] != c["n_delta_exponent"]["ci_low"]
-    g1, g2 = gf.generate("fitted", lx=20, ly=20, seed=2), gf.generate("fitted", lx=20, ly=20, seed=2)
+    g1 = gf.generate("fitted", lx=20, ly=20, seed=2, preset="nu0.70")
+    g2 = gf.generate("fitted", lx=20, ly=20, seed=2, preset="nu0.70")
     assert gf._core.format_field(g1) == gf._core.format_field(g2)
-    assert not np.array_equal(g1.force, gf.generate("fitted", lx=20, ly=20, seed=3).force)
+    assert not np.array_equal(g1.force, gf.generate("fitted", lx=20, ly=20, seed=3, preset="nu0.70").force)
 
 
 # ---- pandas, where installed
@@ -309,7 +313,8 @@ def test_dataframe_is_a_field(tmp_path, fields):
     b = gf.analyze(field, r_max=4, bootstrap=50)
     assert a["n_delta_exponent"] == b["n_delta_exponent"]
     # The README's pandas route: read_csv with comment='#', the geometry given by hand.
-    raw = pd.read_csv(fields[0], comment="#")
+    # float_precision="round_trip": pandas' default parser may be 1 ulp off the written digits.
+    raw = pd.read_csv(fields[0], comment="#", float_precision="round_trip")
     with pytest.raises(gf.InputError, match="no lx"):
         gf.as_field(raw)
     again = gf.as_field(raw, lx=field.lx, ly=field.ly, r_max=field.r_max)
@@ -324,7 +329,7 @@ def test_gil_released_during_analyze(fields):
     """While analyze runs in a thread, this thread keeps running Python. The worker stamps the time
     just before and just after the call; with the GIL held for the whole call, this thread could
     run only in the microseconds of Python around the C++ call (a few ticks at most, each tick
-    gives the GIL back), never through it. The call (2000 resamples) takes > 0.1 s, in which a
+    gives the GIL back), never through it. The call (10000 resamples, ~0.4 s here) takes > 0.1 s, in which a
     released GIL lets this loop tick thousands of times; more than 20 ticks inside the window is
     the test. A machine so loaded that this thread gets fewer than 20 turns in 0.1 s would fail
     it falsely; that has not happened in these runs."""
@@ -332,7 +337,7 @@ def test_gil_released_during_analyze(fields):
 
     def work():
         t0 = time.perf_counter()
-        gf.analyze(fields, r_max=5, r_step=0.25, bootstrap=2000)
+        gf.analyze(fields, r_max=5, r_step=0.25, bootstrap=10000)
         window.extend([t0, time.perf_counter()])
 
     t = threading.Thread(target=work)
