@@ -92,9 +92,21 @@ void print_summary(const AnalyzeArgs& a, std::size_t walls, const CellAnalysis& 
                 1 - first->c, first->c_stderr, first->r_star, outside, bins, a.corr_max);
   std::printf("\n  outputs   %s/: summary.json, cells.csv, correlation.csv%s\n", a.out.c_str(),
               a.figures ? ", cells.png, correlation.png" : "");
+  // The same walls: --from DIR when they are a packing directory's wall-*.csv, else the files.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(a.files.front()).parent_path();
+  bool packing = a.files.size() > 1;
+  for (const auto& f : a.files)
+    packing = packing && fs::path(f).parent_path() == dir && fs::path(f).filename().string().rfind("wall-", 0) == 0;
+  if (packing) {  // --from takes every wall-*.csv there: only when those are exactly the inputs
+    std::size_t in_dir = 0;
+    for (const auto& e : fs::directory_iterator(dir.empty() ? fs::path(".") : dir))
+      in_dir += e.path().extension() == ".csv" && e.path().filename().string().rfind("wall-", 0) == 0;
+    packing = in_dir == a.files.size();
+  }
   std::string files;
   for (const auto& f : a.files) files += " " + f;
-  if (files.size() > 60) files = " " + a.files.front() + " ... (the same " + std::to_string(a.files.size()) + " files)";
+  if (packing) files = " --from " + (dir.empty() ? std::string(".") : dir.string());
   std::printf("  next      granforce design-cell%s --tolerance 0.05 --confidence 0.95\n"
               "            (the cell size for a reading within +-5 %% of the mean pressure, 95 %% of the time)\n",
               files.c_str());
