@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <ostream>
 
+#include "src/analysis_json.h"
 #include "src/atomic_file.h"
 #include "src/cell_statistics.h"
 #include "src/cli/commands.h"
@@ -153,48 +154,7 @@ void run(const AnalyzeArgs& a) {
         << '\n';
   });
 
-  Json j = summary_head("analyze");
-  Json inputs = Json::array();
-  for (size_t i = 0; i < walls.size(); ++i) {
-    Json in = to_json(walls[i].provenance);
-    in["file"] = a.files[i];
-    in["contacts"] = walls[i].size();
-    in["lx"] = walls[i].wall.lx;
-    in["ly"] = walls[i].wall.ly;
-    in["r_max"] = walls[i].wall.r_max;
-    inputs.push_back(in);
-  }
-  j["inputs"] = inputs;
-  j["options"] = {{"r_min", a.r_min}, {"r_max", a.r_max}, {"r_step", a.r_step}, {"alpha", a.alpha},
-                  {"cells", a.cells}, {"bootstrap", a.bootstrap}, {"seed", a.seed},
-                  {"corr_bin", a.corr_bin}, {"corr_max", a.corr_max}};
-  auto expo = [&](const ExponentEstimate& e, double clt) {
-    return Json{{"value", e.value}, {"ci_low", e.ci_low}, {"ci_high", e.ci_high},
-                {"bootstrap_stderr", e.boot_stderr}, {"ci_level", opt.ci_level}, {"clt", clt},
-                {"least_squares", {{"stderr", e.lsq_stderr}, {"ci_low", e.lsq_ci_low}, {"ci_high", e.lsq_ci_high},
-                                   {"note", "Student t over the radius grid; nested cells make it too narrow"}}}};
-  };
-  j["n_delta_exponent"] = expo(res.n_delta, -2.0);
-  j["sigma_r_exponent"] = expo(res.sigma_r, -1.0);
-  j["interval"] = {{"method", "percentile bootstrap"}, {"fit", "power law, least squares in log space (src/power_law.h)"},
-                   {"resampling", res.resampling},
-                   {"units", res.resampling_units}, {"resamples", res.resamples}};
-  j["centres"] = res.centres;
-  j["contacts"] = res.contacts;
-  j["force_mean"] = res.force_mean;
-  j["force_sigma"] = res.force_sigma;
-  Json radii = Json::array();
-  for (const auto& r : res.radii)
-    radii.push_back({{"r_star", r.r_star}, {"cells", r.cells}, {"mean_n", r.mean_n}, {"var_n", r.var_n},
-                     {"mu_p", r.mu_p}, {"sigma_p", r.sigma_p}, {"delta_alpha", r.delta_alpha},
-                     {"delta_rel", r.delta_rel}, {"sigma_rel", r.sigma_rel}, {"clt_sigma_rel", r.clt_sigma_rel},
-                     {"clt_delta_rel", r.clt_delta_rel}, {"compound_sigma_p", r.compound_sigma_p}});
-  j["radii"] = radii;
-  Json cj = Json::array();
-  for (const auto& c : corr)
-    cj.push_back({{"r_star", c.r_star}, {"pairs", c.pairs}, {"c", std::isfinite(c.c) ? Json(c.c) : Json()},
-                  {"c_stderr", std::isfinite(c.c_stderr) ? Json(c.c_stderr) : Json()}});
-  j["correlation"] = cj;
+  Json j = analysis_to_json(walls, a.files, opt, copt, res, corr);
   j["outputs"] = {{"cells", cells_csv}, {"correlation", corr_csv}};
   write_json((fs::path(a.out) / "summary.json").string(), j);
   if (!a.json.empty()) write_json(a.json, j);

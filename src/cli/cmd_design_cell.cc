@@ -7,6 +7,7 @@
 
 #include "models/generator_table.h"
 #include "models/rsa_layout.h"
+#include "src/analysis_json.h"
 #include "src/atomic_file.h"
 #include "src/cell_design.h"
 #include "src/cli/commands.h"
@@ -81,13 +82,6 @@ std::string num(double v) {
   return b;
 }
 
-Json answer_json(const DesignAnswer& d) {
-  auto j = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };  // null = beyond the grid
-  return Json{{"method", d.method}, {"n", j(d.n)}, {"n_low", j(d.n_low)}, {"n_high", j(d.n_high)},
-              {"r_star", j(d.r_star)}, {"r_star_low", j(d.r_star_low)}, {"r_star_high", j(d.r_star_high)},
-              {"note", d.note}};
-}
-
 void run(const DesignArgs& a) {
   const int sources = !a.files.empty() + !a.from.empty() + !a.model.empty();
   if (sources != 1) throw InputError("give exactly one of: wall files, --from DIR, --model NAME");
@@ -112,20 +106,10 @@ void run(const DesignArgs& a) {
     for (const auto& r : d.radii)
       o << r.r_star << ',' << r.cells << ',' << r.mean_n << ',' << r.coverage << ',' << r.delta_rel << '\n';
   });
-  Json j = summary_head("design-cell");
-  j["inputs"] = a.model.empty() ? Json(files) : Json{{"model", a.model}, {"params", a.params},
-                                                     {"lx", a.lx}, {"ly", a.ly}, {"radius_ratio", a.radius_ratio},
-                                                     {"realisations", a.realisations}};
-  j["options"] = {{"tolerance", a.tolerance}, {"confidence", a.confidence}, {"r_min", a.r_min},
-                  {"r_max", a.r_max}, {"r_step", a.r_step}, {"cells", a.cells}, {"bootstrap", a.bootstrap},
-                  {"seed", a.seed}};
-  j["direct"] = answer_json(d.direct);
-  j["power_law"] = answer_json(d.power_law);
-  j["power_law"]["exponent"] = {{"value", d.exponent}, {"ci_low", d.exponent_low}, {"ci_high", d.exponent_high}};
-  j["clt"] = answer_json(d.clt);
-  j["force_cv"] = d.force_cv;
-  j["interval"] = {{"method", "percentile bootstrap, 95 %"}, {"resampling", d.resampling}, {"units", d.units},
-                   {"resamples", d.resamples}};
+  Json j = design_to_json(a.model.empty() ? Json(files)
+                                          : Json{{"model", a.model}, {"params", a.params}, {"lx", a.lx}, {"ly", a.ly},
+                                                 {"radius_ratio", a.radius_ratio}, {"realisations", a.realisations}},
+                          opt, d);
   write_json((fs::path(a.out) / "summary.json").string(), j);
   if (!a.json.empty()) write_json(a.json, j);
 
