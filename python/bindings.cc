@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -28,6 +29,10 @@
 #include "dem/packing.h"
 #include "models/generator_table.h"
 #include "models/rsa_layout.h"
+#include "src/analysis_json.h"
+#include "src/cell_design.h"
+#include "src/cell_statistics.h"
+#include "src/correlation.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
 #include "src/fit/fit_report.h"
@@ -241,6 +246,86 @@ py::dict fit_pdf(const std::vector<std::vector<double>>& per_file, const std::st
   return to_python(j);
 }
 
+// ---- analyze: the options of src/cli/cmd_analyze.cc, the same two library calls, the one serialiser.
+py::dict analyze(const std::vector<WallForceField>& walls, const std::vector<std::string>& names, double r_min,
+                 double r_max, double r_step, double alpha, const std::string& cells, int bootstrap,
+                 std::uint64_t seed, double corr_bin, double corr_max, int threads) {
+  if (threads > 0) omp_set_num_threads(threads);
+  AnalysisOptions opt;
+  opt.cells.r_min = r_min;
+  opt.cells.r_max = r_max;
+  opt.cells.r_step = r_step;
+  opt.cells.cells = parse_cell_estimator(cells);
+  opt.alpha = alpha;
+  opt.bootstrap = bootstrap;
+  opt.seed = seed;
+  CorrelationOptions copt;
+  copt.corr_bin = corr_bin;
+  copt.corr_max = corr_max;
+  copt.r_max_cells = r_max;
+  Json j;
+  {
+    py::gil_scoped_release release;
+    const CellAnalysis res = analyse_pressure_cells(walls, opt);
+    const auto corr = correlation_function(walls, copt);
+    j = analysis_to_json(walls, names, opt, copt, res, corr);
+  }
+  return to_python(j);
+}
+
+// ---- design_cell: src/cli/cmd_design_cell.cc's model walls (realisation k: layout from stream 2k,
+// forces from stream 2k+1 of the seed) or the given walls, design_cell, the one serialiser.
+py::dict design(const std::vector<WallForceField>& given, const std::vector<std::string>& names,
+                const std::string& model, const std::vector<std::string>& params, double lx, double ly,
+                double radius_ratio, int realisations, double tolerance, double confidence, double r_min,
+                double r_max, double r_step, const std::string& cells, int bootstrap, std::uint64_t seed) {
+  const int sources = !given.empty() + !model.empty();
+  if (sources != 1) throw InputError("give exactly one of: wall files, --from DIR, --model NAME");
+  DesignOptions opt;
+  opt.tolerance = tolerance;
+  opt.confidence = confidence;
+  opt.cells.r_min = r_min;
+  opt.cells.r_max = r_max;
+  opt.cells.r_step = r_step;
+  opt.cells.cells = parse_cell_estimator(cells);
+  opt.bootstrap = bootstrap;
+  opt.seed = seed;
+  std::vector<WallForceField> model_walls;
+  std::unique_ptr<ForceFieldGenerator> gen;
+  if (!model.empty()) {
+    GeneratorOptions options;
+    for (const auto& kv : params) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) throw InputError("--param " + kv + ": expected KEY=VALUE");
+      options.set(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    if (find_generator(model).needs_layout_forces)
+      throw InputError("--model " + model + " needs a measured field; use --from or files");
+    gen = make_generator(model, options);
+  }
+  Json j;
+  {
+    py::gil_scoped_release release;
+    if (gen) {
+      RsaOptions rsa;
+      rsa.lx = lx;
+      rsa.ly = ly;
+      rsa.radius_ratio = radius_ratio;
+      for (int k = 0; k < realisations; ++k) {
+        Rng lrng = make_stream(seed, 2 * static_cast<std::uint64_t>(k));
+        Rng frng = make_stream(seed, 2 * static_cast<std::uint64_t>(k) + 1);
+        model_walls.push_back(gen->sample(rsa_layout(rsa, lrng), frng));
+      }
+    }
+    const CellDesign d = design_cell(gen ? model_walls : given, opt);
+    const Json inputs = gen ? Json{{"model", model}, {"params", params}, {"lx", lx}, {"ly", ly},
+                                   {"radius_ratio", radius_ratio}, {"realisations", realisations}}
+                            : Json(names);
+    j = design_to_json(inputs, opt, d);
+  }
+  return to_python(j);
+}
+
 // ---- make_packing: dem::make_packing with the options of `granforce dem`.
 py::dict make_packing(const dem::DemOptions& opt_in, bool progress) {
   dem::DemOptions opt = opt_in;
@@ -358,6 +443,8 @@ PYBIND11_MODULE(_core, m) {
     return out;
   });
   m.def("fit", &fit_pdf);
+  m.def("analyze", &analyze);
+  m.def("design_cell", &design);
 
   py::class_<dem::DemOptions>(m, "DemOptions")
       .def(py::init<>())
