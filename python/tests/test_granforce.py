@@ -296,6 +296,11 @@ def test_same_seed_same_results(fields):
     # Another seed draws other bootstrap resamples: the point estimate stays, the interval moves.
     assert a["n_delta_exponent"]["value"] == c["n_delta_exponent"]["value"]
     assert a["n_delta_exponent"]["ci_low"] != c["n_delta_exponent"]["ci_low"]
+    # The library's streams do not depend on the thread count (OpenMP runs inside the call).
+    one = gf.analyze(fields, r_max=4, bootstrap=100, seed=8, threads=1)
+    two = gf.analyze(fields, r_max=4, bootstrap=100, seed=8, threads=2)
+    assert one["n_delta_exponent"] == two["n_delta_exponent"]
+    assert one["sigma_r_exponent"] == two["sigma_r_exponent"]
     g1 = gf.generate("fitted", lx=20, ly=20, seed=2, preset="nu0.70")
     g2 = gf.generate("fitted", lx=20, ly=20, seed=2, preset="nu0.70")
     assert gf._core.format_field(g1) == gf._core.format_field(g2)
