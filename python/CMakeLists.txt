@@ -48,11 +48,12 @@ install(TARGETS granforce_python LIBRARY DESTINATION ${GRANFORCE_PYTHON_INSTALL_
 install(FILES ${GRANFORCE_PY_COPIES} DESTINATION ${GRANFORCE_PYTHON_INSTALL_DIR}/granforce)
 
 # The pytest suite, run by ctest (so by scripts/test.sh and .ci/run); it compares with the program.
+# No bytecode: the source tree stays clean.
 add_test(NAME python_pytest
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
 # The example, small and without the figure, so it keeps working.
 add_test(NAME python_example
   COMMAND ${Python3_EXECUTABLE} ${GRANFORCE_ROOT}/examples/packing_walls.py --particles 300 --out "")
-set_tests_properties(python_example PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+set_tests_properties(python_example PROPERTIES ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 set_tests_properties(python_pytest PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFORCE_BIN=${CMAKE_BINARY_DIR}/bin/granforce;GRANFORCE_TEST_DATA=${GRANFORCE_ROOT}/tests/data")
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFORCE_BIN=${CMAKE_BINARY_DIR}/bin/granforce;GRANFORCE_TEST_DATA=${GRANFORCE_ROOT}/tests/data")
