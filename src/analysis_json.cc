@@ -79,4 +79,70 @@ Json analysis_results_json(const CellAnalysis& a, const AnalysisOptions& opt) {
   return j;
 }
 
+Json analysis_to_json(const std::vector<WallForceField>& walls, const std::vector<std::string>& names,
+                      const AnalysisOptions& opt, const std::string& null, const CorrelationOptions& corr_opt,
+                      const CellAnalysis& res, const std::vector<CorrelationBin>& corr) {
+  Json j = summary_head("analyze");
+  Json inputs = Json::array();
+  for (size_t i = 0; i < walls.size(); ++i) {
+    Json in = to_json(walls[i].provenance);
+    in["file"] = names[i];
+    in["contacts"] = walls[i].size();
+    in["lx"] = walls[i].wall.lx;
+    in["ly"] = walls[i].wall.ly;
+    in["r_max"] = walls[i].wall.r_max;
+    in["periodic"] = walls[i].wall.periodic;
+    inputs.push_back(in);
+  }
+  j["inputs"] = inputs;
+  j["options"] = {{"r_min", opt.cells.r_min}, {"r_max", opt.cells.r_max}, {"r_step", opt.cells.r_step},
+                  {"alpha", opt.alpha}, {"cells", to_string(opt.cells.cells)}, {"n_min", opt.n_min},
+                  {"bootstrap", opt.bootstrap}, {"null", null}, {"ensemble", opt.ensemble}, {"seed", opt.seed},
+                  {"corr_bin", corr_opt.corr_bin}, {"corr_max", corr_opt.corr_max}};
+  const Json results = analysis_results_json(res, opt);
+  j.update(results);
+  Json cj = Json::array();
+  for (const auto& c : corr)
+    cj.push_back({{"r_star", c.r_star}, {"pairs", c.pairs}, {"c", number_or_null(c.c)},
+                  {"c_stderr", number_or_null(c.c_stderr)}});
+  j["correlation"] = cj;
+  return j;
+}
+
+namespace {
+Json answer_json(const DesignAnswer& d) {  // null = beyond the grid, or no interval
+  return Json{{"method", d.method},
+              {"n", number_or_null(d.n)},
+              {"n_low", number_or_null(d.n_low)},
+              {"n_high", number_or_null(d.n_high)},
+              {"r_star", number_or_null(d.r_star)},
+              {"r_star_low", number_or_null(d.r_star_low)},
+              {"r_star_high", number_or_null(d.r_star_high)},
+              {"wall_fraction", number_or_null(d.wall_fraction)},
+              {"note", d.note}};
+}
+}  // namespace
+
+Json design_to_json(const Json& inputs, const DesignOptions& opt, const CellDesign& d) {
+  Json j = summary_head("design-cell");
+  j["inputs"] = inputs;
+  j["options"] = {{"tolerance", opt.tolerance}, {"confidence", opt.confidence}, {"r_min", opt.cells.r_min},
+                  {"r_max", opt.cells.r_max}, {"r_step", opt.cells.r_step}, {"cells", to_string(opt.cells.cells)},
+                  {"bootstrap", opt.bootstrap}, {"n_min", opt.n_min}, {"max_wall_fraction", opt.max_wall_fraction},
+                  {"seed", opt.seed}};
+  j["answer"] = d.answer;
+  j["direct"] = answer_json(d.direct);
+  j["power_law"] = answer_json(d.power_law);
+  j["power_law"]["exponent"] = {{"value", number_or_null(d.exponent)},
+                                {"ci_low", number_or_null(d.exponent_low)},
+                                {"ci_high", number_or_null(d.exponent_high)}};
+  j["clt"] = answer_json(d.clt);
+  j["force_cv"] = d.force_cv;
+  j["interval_method"] = d.interval_method.empty() ? Json() : Json(d.interval_method);
+  j["interval_realisations"] = d.realisations;
+  j["cells_used"] = d.cells_used;
+  j["warnings"] = d.warnings;
+  return j;
+}
+
 }  // namespace granforce

@@ -1,6 +1,7 @@
 // granforce analyze: pressure-cell statistics, exponents with intervals, and C(r) of pooled walls.
 #include <omp.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
@@ -63,6 +64,61 @@ std::string title(const std::string& what, const ExponentEstimate& e) {
   return what + b;
 }
 
+// The one-screen summary for a person at the end of a run (the JSON has everything; this says
+// what it means): the inputs, the two exponents with their calibrated intervals, the verdict
+// against each same-position null (the CLT is shown, not tested: on a finite wall iid forces
+// already differ from it), the cells at both ends of the grid, the reach of the correlation, the
+// outputs and the next step.
+void print_summary(const AnalyzeArgs& a, std::size_t walls, const CellAnalysis& res,
+                   const std::vector<CorrelationBin>& corr) {
+  std::printf("\ngranforce analyze: summary\n");
+  std::printf("  input     %zu wall(s), %ld contacts; %ld cells used of %ld centres; <f> = %.4g, sigma_f/<f> = %.3g\n",
+              walls, res.contacts, res.cells_used, res.centres, res.force_mean, res.force_sigma / res.force_mean);
+  std::printf("  cells     %s, R* = %g .. %g step %g, alpha = %g; fit from R* = %g (<n> >= %g), %d radii\n",
+              a.cells.c_str(), a.r_min, a.r_max, a.r_step, a.alpha, res.fit_start_r_star, res.n_min, res.fit_points);
+  std::printf("\n  %-28s %-30s %s\n", "law", "measured [95 % interval]", "CLT");
+  std::printf("  %-28s %-30s %s\n", "<n> ~ (delta_alpha/mu_P)^s", interval_text(res.n_delta).c_str(), "-2");
+  std::printf("  %-28s %-30s %s\n", "sigma_P/mu_P ~ R*^t", interval_text(res.sigma_r).c_str(), "-1");
+  for (const auto& t : res.null_tests) {
+    auto word = [](double p) { return p < 0.05 ? "differs" : "consistent"; };
+    std::printf("  vs %-9s s: %s (p = %.3f)   t: %s (p = %.3f)   [%d realisations of %zu fields]\n",
+                t.model.c_str(), word(t.n_delta.p_value), t.n_delta.p_value, word(t.sigma_r.p_value),
+                t.sigma_r.p_value, t.realisations, walls);
+  }
+  if (res.null_tests.empty())
+    std::printf("  (no null test asked: --null shuffle,fixed-sum,iid,grf gives the verdicts)\n");
+  if (!res.radii.empty()) {
+    std::printf("\n");
+    for (const RadiusStatistics* r : {&res.radii.front(), &res.radii.back()}) {
+      char sigma[48];
+      std::snprintf(sigma, sizeof sigma, "%.3g (CLT %.3g)", r->sigma_rel, r->clt_sigma_rel);
+      std::printf("  R* = %-5g <n> = %-8.4g sigma_P/mu_P = %-18s n/N = %.3g\n", r->r_star, r->mean_n, sigma,
+                  r->covered_fraction);
+    }
+  }
+  // C(r) at the nearest distance, and how many bins stray from "no correlation" (1 - C = 0) by
+  // more than 2 standard errors: about 5 % of them would by chance alone.
+  const CorrelationBin* first = nullptr;
+  int bins = 0, outside = 0;
+  for (const auto& c : corr) {
+    if (c.pairs == 0 || !std::isfinite(c.c) || !std::isfinite(c.c_stderr)) continue;
+    if (!first) first = &c;
+    ++bins;
+    if (std::abs(1 - c.c) > 2 * c.c_stderr) ++outside;
+  }
+  if (first)
+    std::printf("  C(r*)     1 - C = %.3g +- %.2g at r* = %g; |1 - C| > 2 standard errors in %d of %d bins up to "
+                "r* = %g (~5 %% by chance)\n",
+                1 - first->c, first->c_stderr, first->r_star, outside, bins, a.corr_max);
+  std::printf("\n  outputs   %s/: summary.json, cells.csv, correlation.csv%s\n", a.out.c_str(),
+              a.figures ? ", cells.png, correlation.png" : "");
+  std::string files;
+  for (const auto& f : a.files) files += " " + f;
+  std::printf("  next      granforce design-cell%s --tolerance 0.05 --confidence 0.95\n"
+              "            (the cell size for a reading within +-5 %% of the mean pressure, 95 %% of the time)\n",
+              files.c_str());
+}
+
 void run(const AnalyzeArgs& a) {
   if (a.threads > 0) omp_set_num_threads(a.threads);
   OutputSet set("--out", a.out);
@@ -113,28 +169,7 @@ void run(const AnalyzeArgs& a) {
         << '\n';
   });
 
-  Json j = summary_head("analyze");
-  Json inputs = Json::array();
-  for (size_t i = 0; i < walls.size(); ++i) {
-    Json in = to_json(walls[i].provenance);
-    in["file"] = a.files[i];
-    in["contacts"] = walls[i].size();
-    in["lx"] = walls[i].wall.lx;
-    in["ly"] = walls[i].wall.ly;
-    in["r_max"] = walls[i].wall.r_max;
-    inputs.push_back(in);
-  }
-  j["inputs"] = inputs;
-  j["options"] = {{"r_min", a.r_min}, {"r_max", a.r_max}, {"r_step", a.r_step}, {"alpha", a.alpha},
-                  {"cells", a.cells}, {"n_min", a.n_min}, {"bootstrap", a.bootstrap}, {"null", a.nulls},
-                  {"ensemble", a.ensemble}, {"seed", a.seed}, {"corr_bin", a.corr_bin}, {"corr_max", a.corr_max}};
-  const Json results = analysis_results_json(res, opt);
-  j.update(results);
-  Json cj = Json::array();
-  for (const auto& c : corr)
-    cj.push_back({{"r_star", c.r_star}, {"pairs", c.pairs}, {"c", std::isfinite(c.c) ? Json(c.c) : Json()},
-                  {"c_stderr", std::isfinite(c.c_stderr) ? Json(c.c_stderr) : Json()}});
-  j["correlation"] = cj;
+  Json j = analysis_to_json(walls, a.files, opt, a.nulls, copt, res, corr);
   j["outputs"] = {{"cells", cells_csv}, {"correlation", corr_csv}};
   if (a.figures) {
     const std::string body = R"(set datafile separator ','
@@ -178,6 +213,7 @@ plot 'correlation.csv' skip 1 using 1:(abs($5)) with linespoints pt 7 title '|1 
                 t.sigma_r.mean, t.sigma_r.sd);
   std::printf("a cell at R*_max holds %.1f %% of a wall's contacts\n", 100 * res.covered_fraction);
   for (const auto& w : res.warnings) std::printf("warning: %s\n", w.c_str());
+  print_summary(a, walls.size(), res, corr);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "models/generator_table.h"
 #include "models/null_ensembles.h"
 #include "models/rsa_layout.h"
+#include "src/analysis_json.h"
 #include "src/atomic_file.h"
 #include "src/cell_design.h"
 #include "src/cli/commands.h"
@@ -72,13 +73,6 @@ std::string num(double v) {
   return b;
 }
 
-Json answer_json(const DesignAnswer& d) {
-  auto j = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };  // null = beyond the grid
-  return Json{{"method", d.method}, {"n", j(d.n)}, {"n_low", j(d.n_low)}, {"n_high", j(d.n_high)},
-              {"r_star", j(d.r_star)}, {"r_star_low", j(d.r_star_low)}, {"r_star_high", j(d.r_star_high)},
-              {"wall_fraction", j(d.wall_fraction)}, {"note", d.note}};
-}
-
 void run(const DesignArgs& a) {
   const int sources = !a.files.empty() + !a.from.empty() + !a.model.empty();
   if (sources != 1) throw InputError("give exactly one of: wall files, --from DIR, --model NAME");
@@ -109,24 +103,10 @@ void run(const DesignArgs& a) {
     for (const auto& r : d.radii)
       o << r.r_star << ',' << r.cells << ',' << r.mean_n << ',' << r.coverage << ',' << r.delta_rel << '\n';
   });
-  Json j = summary_head("design-cell");
-  j["inputs"] = a.model.empty() ? Json(files) : Json{{"model", a.model}, {"params", a.params},
-                                                     {"lx", a.lx}, {"ly", a.ly}, {"radius_ratio", a.radius_ratio},
-                                                     {"realisations", a.realisations}};
-  j["options"] = {{"tolerance", a.tolerance}, {"confidence", a.confidence}, {"r_min", a.r_min},
-                  {"r_max", a.r_max}, {"r_step", a.r_step}, {"cells", a.cells}, {"bootstrap", a.bootstrap},
-                  {"n_min", a.n_min}, {"max_wall_fraction", a.max_wall_fraction}, {"seed", a.seed}};
-  j["answer"] = d.answer;
-  j["direct"] = answer_json(d.direct);
-  j["power_law"] = answer_json(d.power_law);
-  auto jn = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };
-  j["power_law"]["exponent"] = {{"value", jn(d.exponent)}, {"ci_low", jn(d.exponent_low)}, {"ci_high", jn(d.exponent_high)}};
-  j["clt"] = answer_json(d.clt);
-  j["force_cv"] = d.force_cv;
-  j["interval_method"] = d.interval_method.empty() ? Json() : Json(d.interval_method);
-  j["interval_realisations"] = d.realisations;
-  j["cells_used"] = d.cells_used;
-  j["warnings"] = d.warnings;
+  const Json inputs = a.model.empty() ? Json(files)
+                                      : Json{{"model", a.model}, {"params", a.params}, {"lx", a.lx}, {"ly", a.ly},
+                                             {"radius_ratio", a.radius_ratio}, {"realisations", a.realisations}};
+  Json j = design_to_json(inputs, opt, d);
 
   set.figure("design", "set datafile separator ','\nset xlabel 'R^* = R / r_{max}'\n"
                 "set ylabel 'fraction of cells within ±" + num(100 * a.tolerance) + " % of μ_P'\n"
