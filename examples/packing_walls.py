@@ -34,8 +34,17 @@ r_max = min(6.0, 0.45 * min(min(f.lx, f.ly) for f in walls) / walls[0].r_max)
 res = gf.analyze(walls, r_min=1, r_max=r_max, r_step=0.25, alpha=0, cells="paper", seed=args.seed)
 s = res["n_delta_exponent"]
 t = res["sigma_r_exponent"]
-print("<n> ~ (delta/mu_P)^s:  s = %.3f  95%% CI [%.3f, %.3f]  (CLT -2)" % (s["value"], s["ci_low"], s["ci_high"]))
-print("sigma_P/mu_P ~ R*^t:   t = %.3f  95%% CI [%.3f, %.3f]  (CLT -1)" % (t["value"], t["ci_low"], t["ci_high"]))
+
+
+def interval(e):
+    """ "[lo, hi]", or why there is none (null ends: unbounded, or no interval)."""
+    if e["ci_low"] is None or e["ci_high"] is None:
+        return "(no finite interval: %s)" % (e["no_interval"] or "unbounded")
+    return "95%% CI [%.3f, %.3f]" % (e["ci_low"], e["ci_high"])
+
+
+print("<n> ~ (delta/mu_P)^s:  s = %.3f  %s  (CLT -2)" % (s["value"], interval(s)))
+print("sigma_P/mu_P ~ R*^t:   t = %.3f  %s  (CLT -1)" % (t["value"], interval(t)))
 
 radii = res["radii"]  # per-R columns, numpy arrays
 try:

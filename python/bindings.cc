@@ -27,6 +27,7 @@
 #include "dem/make_packing.h"
 #include "dem/output.h"
 #include "dem/packing.h"
+#include "dem/packing_dir.h"
 #include "models/generator_table.h"
 #include "models/null_ensembles.h"
 #include "models/rsa_layout.h"
@@ -339,37 +340,24 @@ py::dict design(const std::vector<WallForceField>& given, const std::vector<std:
 // ---- make_packing: dem::make_packing with the options of `granforce dem`.
 py::dict make_packing(const dem::DemOptions& opt_in, bool progress) {
   dem::DemOptions opt = opt_in;
-  dem::validate_options(opt);
   opt.progress = progress;
+  const dem::RunPlan plan = dem::plan_run(opt);  // validated and resolved once, as `granforce dem`
   dem::DemResult res;
   {
     py::gil_scoped_release release;
     dem::ProgressFn fn;
     if (progress) fn = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-    res = dem::make_packing(opt, fn);
+    res = dem::make_packing(plan, fn);
   }
-  Json in;  // the `inputs` of `granforce dem`'s summary.json
-  in["particles"] = opt.particles;
-  in["volume_fraction"] = opt.volume_fraction;
-  in["radius_ratio"] = opt.radius_ratio;
-  in["r_max"] = opt.r_max;
-  in["law"] = res.packing.law.law;
-  in["kn"] = res.packing.law.k;
-  if (res.packing.law.law == "hysteretic") in["k2"] = res.packing.law.k2;
-  in["gamma"] = res.packing.law.gamma;
-  in["restitution"] = opt.law.restitution;
-  in["protocol"] = opt.protocol;
-  in["pressure"] = opt.pressure;
-  in["relax"] = opt.relax;
-  in["seed"] = opt.seed;
-  in["threads"] = opt.threads;
-  in["epsilon"] = opt.epsilon;
-  in["residual"] = opt.residual;
+  // The summary's keys as dem/packing_dir.h writes them for `granforce dem`.
   Json summary = summary_head("dem");
-  summary["inputs"] = in;
+  summary["inputs"] = dem::packing_key(plan.opt);
+  summary["resolved_law"] = {{"law", res.packing.law.law}, {"k", res.packing.law.k}, {"k2", res.packing.law.k2},
+                             {"gamma", res.packing.law.gamma}};
   summary["results"] = dem::stats_to_json(res.stats);
-  py::dict walls;
-  for (int w = 0; w < 6; ++w) walls[py::str(dem::kWallNames[w])] = py::cast(std::move(res.walls[w]));
+  py::dict walls;  // a periodic (xy) slab has walls only at z0 and z1
+  for (int w = plan.opt.periodic_xy ? 4 : 0; w < 6; ++w)
+    walls[py::str(dem::kWallNames[w])] = py::cast(std::move(res.walls[w]));
   py::dict out;
   out["walls"] = walls;
   out["summary"] = to_python(summary);

@@ -37,9 +37,9 @@ CellEstimator parse_cell_estimator(const std::string& name) {
 std::string to_string(CellEstimator e) { return e == CellEstimator::paper ? "paper" : "independent"; }
 
 std::vector<double> radius_grid(const CellOptions& opt) {
-  if (!(opt.r_min > 0)) throw InputError("--r-min must be > 0");
-  if (!(opt.r_step > 0)) throw InputError("--r-step must be > 0");
-  if (!(opt.r_max >= opt.r_min)) throw InputError("--r-max must be >= --r-min");
+  if (!(opt.r_min > 0)) throw InputError("--r-min: must be > 0");
+  if (!(opt.r_step > 0)) throw InputError("--r-step: must be > 0");
+  if (!(opt.r_max >= opt.r_min)) throw InputError("--r-max: must be >= --r-min");
   std::vector<double> r;
   // Index-based grid so that rounding never drops or adds the last radius.
   const long k_max = static_cast<long>(std::floor((opt.r_max - opt.r_min) / opt.r_step + 1e-9));

@@ -71,7 +71,7 @@ fs::path field(const fs::path& dir, int seed = 1, const std::string& name = "f.c
   return f;
 }
 std::string analyze_args(const fs::path& f, const fs::path& out, int seed) {
-  return "analyze " + q(f) + " --r-max 4 --bootstrap 40 --corr-max 6 --seed " + std::to_string(seed) + " --out " + q(out);
+  return "analyze " + q(f) + " --r-max 4 --bootstrap 100 --corr-max 6 --seed " + std::to_string(seed) + " --out " + q(out);
 }
 // Every regular file under d (relative name -> bytes).
 std::map<std::string, std::string> tree(const fs::path& d) {

@@ -14,6 +14,7 @@
 #include "models/force_pdfs.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
+#include "src/output_set.h"
 #include "src/fit/fit_table.h"
 #include "src/rng.h"
 
@@ -37,26 +38,30 @@ bool have_cli() { return fs::exists(fs::path(GRANFORCE_BIN_DIR) / "granforce"); 
 
 // A DEM-like output directory: summary.json (ν and the radius ratio as `granforce dem` writes
 // them) and one wall file of n forces drawn from Table 1's nu0.70 row.
+// A packing directory as src/output_set.h writes it (the readers require its manifest): a periodic
+// slab's two walls, z0 and z1, holding n forces in all (n/2 each) drawn from the paper's ν = 0.70 PDF.
 void write_packing_dir(const fs::path& dir, double nu, double ratio, int n, std::uint64_t seed) {
-  fs::create_directories(dir);
   const auto& p = find_fitted_preset("nu0.70");
   const FittedPdf pdf(p.a, p.b, p.c, p.d);
   Rng rng = make_stream(seed, 0);
-  WallForceField f;
-  f.wall = {100.0, 100.0, 1.0};
-  f.positions.resize(2, n);
-  f.forces.resize(n);
-  f.radii = Eigen::VectorXd::Constant(n, 0.5);
-  for (int i = 0; i < n; ++i) {
-    f.positions(0, i) = 100 * uniform01(rng);
-    f.positions(1, i) = 100 * uniform01(rng);
-    f.forces[i] = pdf.sample(rng);
+  OutputSet set("--out", dir.string());
+  for (const char* wall : {"z0", "z1"}) {
+    const int m = n / 2;
+    WallForceField f;
+    f.wall = {100.0, 100.0, 1.0};
+    f.positions.resize(2, m);
+    f.forces.resize(m);
+    f.radii = Eigen::VectorXd::Constant(m, 0.5);
+    for (int i = 0; i < m; ++i) {
+      f.positions(0, i) = 100 * uniform01(rng);
+      f.positions(1, i) = 100 * uniform01(rng);
+      f.forces[i] = pdf.sample(rng);
+    }
+    f.provenance.source = "fitted";
+    f.provenance.seed = seed;
+    write_field_csv(set.path(std::string("wall-") + wall + ".csv"), f);
   }
-  f.provenance.source = "fitted";
-  f.provenance.seed = seed;
-  write_field_csv((dir / "wall-x0.csv").string(), f);
-  std::ofstream((dir / "summary.json").string())
-      << nlohmann::json{{"volume_fraction", nu}, {"inputs", {{"radius_ratio", ratio}}}}.dump();
+  set.commit(Json{{"volume_fraction", nu}, {"inputs", {{"radius_ratio", ratio}}}});
 }
 }  // namespace
 

@@ -165,7 +165,7 @@ def test_analyze_on_numpy_arrays_matches_cli(tmp_path, fields):
     assert_columns_equal(res["radii"], ref["radii"])
     assert_columns_equal(res["correlation"], ref["correlation"])
     for key in ref:
-        if key not in ("inputs", "outputs", "radii", "correlation"):
+        if key not in ("inputs", "outputs", "manifest", "radii", "correlation"):
             close(res[key], ref[key])
     # From the paths, even the inputs agree (file names included).
     res_paths = gf.analyze(fields, r_max=5, r_step=0.5, bootstrap=200, seed=4)
@@ -173,10 +173,11 @@ def test_analyze_on_numpy_arrays_matches_cli(tmp_path, fields):
 
 
 def test_analyze_independent_alpha_matches_cli(tmp_path, fields):
-    cli("analyze", fields[0], "--r-max", 4, "--cells", "independent", "--alpha", 0.1, "--bootstrap", 100,
+    # R*_max = 3: one small wall holds enough non-overlapping cells (the analyser refuses fewer than 10).
+    cli("analyze", fields[0], "--r-max", 3, "--cells", "independent", "--alpha", 0.1, "--bootstrap", 100,
         "--no-figures", "--out", tmp_path / "a", "--json", tmp_path / "a.json")
     ref = json.loads((tmp_path / "a.json").read_text())
-    res = gf.analyze(gf.read_field(fields[0]), r_max=4, cells="independent", alpha=0.1, bootstrap=100)
+    res = gf.analyze(gf.read_field(fields[0]), r_max=3, cells="independent", alpha=0.1, bootstrap=100)
     close(res["n_delta_exponent"], ref["n_delta_exponent"])
     close(res["sigma_r_exponent"], ref["sigma_r_exponent"])
     assert_columns_equal(res["radii"], ref["radii"])
@@ -188,13 +189,13 @@ def test_design_cell_matches_cli(tmp_path, fields):
     ref = json.loads((tmp_path / "d.json").read_text())
     res = gf.design_cell(fields, r_max=5, bootstrap=100, tolerance=0.1)
     for key in ref:
-        if key not in ("granforce_version", "command", "inputs", "outputs", "radii"):
+        if key not in ("granforce_version", "command", "inputs", "outputs", "manifest", "radii"):
             close(res[key], ref[key])
     cli("design-cell", "--model", "qmodel", "--param", "C=1.8", "--lx", 30, "--ly", 30, "--realisations", 3,
         "--r-max", 5, "--bootstrap", 100, "--out", tmp_path / "m", "--json", tmp_path / "m.json")
     ref = json.loads((tmp_path / "m.json").read_text())
     res = gf.design_cell(model="qmodel", params={"C": 1.8}, lx=30, ly=30, realisations=3, r_max=5, bootstrap=100)
-    for key in ("direct", "power_law", "clt", "force_cv", "interval"):
+    for key in ("direct", "power_law", "clt", "force_cv", "answer", "interval_method", "interval_realisations"):
         close(res[key], ref[key])
 
 

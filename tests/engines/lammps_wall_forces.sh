@@ -23,8 +23,8 @@ python3 "$HERE/dump_to_data.py" "$WORK/gf/packing.dump" "$WORK/start.data"
 read -r DT GAMMA KH <<<"$(python3 -c "
 import json, sys
 s = json.load(open(sys.argv[1])); r = s['results']
-delta = r['mean_contact_force'] / s['inputs']['kn']
-print(r['dt'], s['inputs']['gamma'], s['inputs']['kn'] / (0.37 * delta) ** 0.5)" "$WORK/gf/summary.json")"
+delta = r['mean_contact_force'] / s['resolved_law']['k']
+print(r['dt'], s['resolved_law']['gamma'], s['resolved_law']['k'] / (0.37 * delta) ** 0.5)" "$WORK/gf/summary.json")"
 read -r XLO XHI YLO YHI ZLO ZHI <<<"$(awk 'NR>=6 && NR<=8 {printf "%s %s ", $1, $2}' "$WORK/gf/packing.dump")"
 LAW="granular hertz $KH $GAMMA tangential linear_history 2.857e4 0.5 0.5 damping velocity"
 cat >"$WORK/in.hertz" <<EOF2

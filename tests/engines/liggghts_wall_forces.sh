@@ -22,8 +22,8 @@ python3 "$HERE/dump_to_data.py" "$WORK/gf/packing.dump" "$WORK/start.data" 1.0
 read -r DT E <<<"$(python3 -c "
 import json, sys
 s = json.load(open(sys.argv[1])); r = s['results']
-delta = r['mean_contact_force'] / s['inputs']['kn']
-kh = s['inputs']['kn'] / (0.37 * delta) ** 0.5
+delta = r['mean_contact_force'] / s['resolved_law']['k']
+kh = s['resolved_law']['k'] / (0.37 * delta) ** 0.5
 print(r['dt'], 0.75 * kh * 2 * (1 - 0.3 ** 2))" "$WORK/gf/summary.json")"
 read -r XLO XHI YLO YHI ZLO ZHI <<<"$(awk 'NR>=6 && NR<=8 {printf "%s %s ", $1, $2}' "$WORK/gf/packing.dump")"
 python3 "$HERE/wall_meshes.py" "$WORK" "$XLO" "$XHI" "$YLO" "$YHI" "$ZLO" "$ZHI"
