@@ -26,7 +26,7 @@ $B/h3_surrogates --from "$DEM" --seed "$SEED" --out "$OUT/h3"
 echo "== 3/4 granforce analyze on the DEM walls, both estimators" >&2
 for cells in paper independent; do
   $B/granforce analyze "$DEM"/wall-*.csv --r-min 1 --r-max 6 --r-step 0.25 --alpha 0 --cells $cells \
-    --seed "$SEED" --corr-max 14 --out "$OUT/analysis-$cells"
+    --seed "$SEED" --corr-max 14 --null shuffle,fixed-sum,iid,grf --out "$OUT/analysis-$cells"
 done
 echo "== 4/4 sensor design: +-5 % at 95 % and +-10 % at 90 %" >&2
 $B/granforce design-cell --from "$DEM" --tolerance 0.05 --confidence 0.95 --r-max 6 --seed "$SEED" \
