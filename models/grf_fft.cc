@@ -6,6 +6,7 @@
 #include <boost/random/normal_distribution.hpp>
 #include <boost/random/uniform_01.hpp>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 
@@ -33,6 +34,23 @@ struct FftwComplex {
   FftwComplex& operator=(const FftwComplex&) = delete;
   fftw_complex* p;
 };
+
+// Why a lock: only fftw_execute is thread-safe; FFTW's planner and plan destruction share global
+// state (FFTW manual, "Thread safety"). Ensembles draw fast GRFs from several OpenMP threads at
+// once (src/cell_statistics.h ensemble_exponents), so every planner call goes through this mutex.
+std::mutex& planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+template <class Make>
+fftw_plan planned(Make&& make) {
+  std::lock_guard<std::mutex> lock(planner_mutex());
+  return make();
+}
+void destroy(fftw_plan plan) {
+  std::lock_guard<std::mutex> lock(planner_mutex());
+  fftw_destroy_plan(plan);
+}
 
 // Cell of p and its bilinear weights for nodes (i,j), (i+1,j), (i,j+1), (i+1,j+1).
 struct Stencil {
@@ -94,9 +112,9 @@ FftGrf::FftGrf(const WallGeometry& wall, const Eigen::Matrix2Xd& points, const I
           for (int b : {j, (my_ - j) % my_}) base[static_cast<size_t>(a) * my_ + b] = v;
       }
     FftwComplex spec(static_cast<size_t>(mx_) * myh);
-    fftw_plan plan = fftw_plan_dft_r2c_2d(mx_, my_, base.data(), spec.p, FFTW_ESTIMATE);
+    fftw_plan plan = planned([&] { return fftw_plan_dft_r2c_2d(mx_, my_, base.data(), spec.p, FFTW_ESTIMATE); });
     fftw_execute(plan);
-    fftw_destroy_plan(plan);
+    destroy(plan);
     double pos = 0, neg = 0;
     sqrt_lambda_.assign(static_cast<size_t>(m), 0.0);
     for (int i = 0; i < mx_; ++i)
@@ -187,9 +205,9 @@ void FftGrf::synthesize(Rng& rng, std::vector<double>& re, std::vector<double>& 
     buf.p[k][0] = sqrt_lambda_[k] * a;
     buf.p[k][1] = sqrt_lambda_[k] * b;
   }
-  fftw_plan plan = fftw_plan_dft_2d(mx_, my_, buf.p, buf.p, FFTW_FORWARD, FFTW_ESTIMATE);
+  fftw_plan plan = planned([&] { return fftw_plan_dft_2d(mx_, my_, buf.p, buf.p, FFTW_FORWARD, FFTW_ESTIMATE); });
   fftw_execute(plan);
-  fftw_destroy_plan(plan);
+  destroy(plan);
   re.resize(static_cast<size_t>(nx_) * ny_);
   im.resize(re.size());
   for (int i = 0; i < nx_; ++i)

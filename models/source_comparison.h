@@ -40,7 +40,7 @@ struct SourceRow {
 struct ComparisonOptions {
   AnalysisOptions analysis;                    // radius grid, alpha, interval, seed
   std::vector<CellEstimator> estimators = {CellEstimator::paper, CellEstimator::independent};
-  int realisations = 39;                       // per source, each one field per wall (39: p can reach 0.05)
+  int realisations = 99;                       // per source, each one field per wall (the smallest p is 0.02)
   std::uint64_t seed = 1;                      // source streams
 };
 

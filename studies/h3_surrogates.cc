@@ -72,17 +72,17 @@ int main(int argc, char** argv) {
   app.add_option("--volume-fraction", dopt.volume_fraction, "DEM: ν")->capture_default_str();
   app.add_option("--seed", dopt.seed, "seed of the DEM, the surrogates and the bootstrap")->capture_default_str()->check(granforce::cli::seed_check());
   app.add_option("--threads", dopt.threads, "DEM threads")->capture_default_str()->check(granforce::cli::at_least(1));
-  app.add_option("--realisations", copt.realisations, "realisations per source, each one field per wall (>= 39)")->capture_default_str();
+  app.add_option("--realisations", copt.realisations, "realisations per source, each one field per wall")->capture_default_str();
   app.add_option("--r-min", copt.analysis.cells.r_min, "smallest R*")->capture_default_str();
   app.add_option("--r-max", copt.analysis.cells.r_max, "largest R* (fixes the centres)")->capture_default_str();
   app.add_option("--r-step", copt.analysis.cells.r_step, "R* step")->capture_default_str();
   app.add_option("--bootstrap", copt.analysis.bootstrap, "interval-model realisations of the DEM's interval")->capture_default_str();
-  app.add_option("--scale", scale, "1: defaults; 2: N = 20000, 99 realisations")->capture_default_str();
+  app.add_option("--scale", scale, "1: defaults; 2: N = 20000, 199 realisations")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     if (scale >= 2) {
       dopt.particles = std::max(dopt.particles, 20000L);
-      copt.realisations = std::max(copt.realisations, 99);
+      copt.realisations = std::max(copt.realisations, 199);
     }
     copt.seed = copt.analysis.seed = dopt.seed;
     copt.analysis.interval_model = interval_model_factory();
