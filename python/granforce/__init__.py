@@ -14,7 +14,18 @@ number raises :class:`NumericalError` (a RuntimeError), with the CLI's messages.
 import json as _json
 import os as _os
 
-import numpy as _np
+try:
+    import numpy as _np
+except ImportError:
+    # An interpreter of Debian's Python version without numpy of its own (a pyenv python3 ahead
+    # of /usr/bin/python3 on PATH): the module was built against Debian's Python, whose
+    # python3-numpy (installed by scripts/setup.sh) serves the same ABI.
+    import sys as _sys
+
+    _debian = "/usr/lib/python3/dist-packages"
+    if _os.path.isdir(_debian):
+        _sys.path.append(_debian)
+    import numpy as _np
 
 from . import _core
 from ._core import InputError, NumericalError, WallForceField, version
