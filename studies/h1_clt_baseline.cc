@@ -134,7 +134,13 @@ int main(int argc, char** argv) {
             }
           }
         for (const auto& r : rows) {
-          if (!r.error.empty()) throw NumericalError("source " + r.label + " failed: " + r.error);
+          if (!r.error.empty()) {  // e.g. too few independent cells at a large R*_max: reported, not hidden
+            md << "| " << L << " | " << rm << " | " << format_number(rm / L, 3) << " | " << r.label << " | "
+               << r.estimator << " | failed: " << r.error << " | | |\n";
+            report.results()["failed_rows"].push_back(
+                {{"L", L}, {"r_max", rm}, {"source", r.generator}, {"estimator", r.estimator}, {"error", r.error}});
+            continue;
+          }
           const auto& a = r.analysis;
           const bool xs = !ci_contains(a.n_delta, -2), xt = !ci_contains(a.sigma_r, -1);
           table << L << ',' << rm << ',' << rm / L << ',' << r.generator << ',' << r.estimator << ',' << r.fields
