@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/cli_test_support.h"
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -18,18 +20,9 @@ using namespace granforce;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("granforce_test_fit_cli_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-int run(const std::string& args) {
-  const std::string cmd = std::string(GRANFORCE_BIN_DIR) + "/granforce " + args + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-bool have_cli() { return fs::exists(fs::path(GRANFORCE_BIN_DIR) / "granforce"); }
+fs::path scratch(const std::string& name) { return granforce::testing::scratch_dir("fit_cli", name); }
+int run(const std::string& args) { return granforce::testing::run_granforce(args); }
+bool have_cli() { return granforce::testing::have_granforce(); }
 
 // n forces from Table 1's nu0.70 at random positions of a 100 x 100 wall.
 std::string write_field(const fs::path& dir, int n, std::uint64_t seed) {

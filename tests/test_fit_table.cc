@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/cli_test_support.h"
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -23,18 +25,9 @@ using namespace granforce::fit;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("granforce_test_fit_table_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-int run(const std::string& args) {
-  const std::string cmd = std::string(GRANFORCE_BIN_DIR) + "/granforce " + args + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-bool have_cli() { return fs::exists(fs::path(GRANFORCE_BIN_DIR) / "granforce"); }
+fs::path scratch(const std::string& name) { return granforce::testing::scratch_dir("fit_table", name); }
+int run(const std::string& args) { return granforce::testing::run_granforce(args); }
+bool have_cli() { return granforce::testing::have_granforce(); }
 
 // A DEM-like output directory: summary.json (ν and the radius ratio as `granforce dem` writes
 // them) and one wall file of n forces drawn from Table 1's nu0.70 row.

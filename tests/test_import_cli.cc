@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+
+#include "tests/cli_test_support.h"
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,18 +15,9 @@
 namespace fs = std::filesystem;
 
 namespace {
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("granforce_test_import_cli_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-int run(const std::string& args) {
-  const std::string cmd = std::string(GRANFORCE_BIN_DIR) + "/granforce " + args + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-bool have_cli() { return fs::exists(fs::path(GRANFORCE_BIN_DIR) / "granforce"); }
+fs::path scratch(const std::string& name) { return granforce::testing::scratch_dir("import_cli", name); }
+int run(const std::string& args) { return granforce::testing::run_granforce(args); }
+bool have_cli() { return granforce::testing::have_granforce(); }
 
 // Six particles, one touching each wall of [0, 4]^3 by 0.05; the x walls' fix columns say 10 (x0)
 // and 20 (x1), with friction along y on x0.
