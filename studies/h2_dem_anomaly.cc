@@ -283,27 +283,22 @@ int main(int argc, char** argv) {
       for (const char* null : {"shuffle", "grf"}) {
         const NullTest* t = find_null_test(r.analysis, null);
         if (!t) continue;
-        char q[300];
-        std::snprintf(q, sizeof q,
-                      "N = %ld, %s cells, R*_max = %g (R_max/L = %.3f): does the DEM's n(δ) exponent differ from the "
-                      "%s null on the same positions (rank p < 0.05)?",
-                      n_part, r.estimator.c_str(), r.r_max_cells, r.r_max_over_l(), null);
-        report.verdict(q, t->n_delta.p_value < 0.05,
-                       "s = " + format_estimate(r.analysis.n_delta) + "; p = " + format_null_p(r.analysis, null, true) +
-                           ", " + std::to_string(t->realisations) + " realisations of " + std::to_string(r.analysis.walls) +
-                           " fields");
-        std::snprintf(q, sizeof q,
-                      "N = %ld, %s cells, R*_max = %g (R_max/L = %.3f): does the DEM's σ exponent differ from the "
-                      "%s null on the same positions (rank p < 0.05)?",
-                      n_part, r.estimator.c_str(), r.r_max_cells, r.r_max_over_l(), null);
-        report.verdict(q, t->sigma_r.p_value < 0.05,
-                       "t = " + format_estimate(r.analysis.sigma_r) + "; p = " + format_null_p(r.analysis, null, false) +
-                           ", " + std::to_string(t->realisations) + " realisations of " + std::to_string(r.analysis.walls) +
-                           " fields");
+        for (const bool n_delta : {true, false}) {  // s, then t
+          char q[300];
+          std::snprintf(q, sizeof q,
+                        "N = %ld, %s cells, R*_max = %g (R_max/L = %.3f): does the DEM's %s exponent differ from the "
+                        "%s null on the same positions (rank p < 0.05)?",
+                        n_part, r.estimator.c_str(), r.r_max_cells, r.r_max_over_l(), n_delta ? "n(δ)" : "σ", null);
+          const ExponentEstimate& e = n_delta ? r.analysis.n_delta : r.analysis.sigma_r;
+          report.verdict(q, (n_delta ? t->n_delta : t->sigma_r).p_value < 0.05,
+                         std::string(n_delta ? "s = " : "t = ") + format_estimate(e) + "; p = " +
+                             format_null_p(r.analysis, null, n_delta) + ", " + std::to_string(t->realisations) +
+                             " realisations of " + std::to_string(r.analysis.walls) + " fields");
+        }
       }
       if (r.analysis.covered_fraction > kCoveredFractionFlag)
         report.paragraph("Flag (N = " + std::to_string(n_part) + ", " + r.estimator + ", R*_max = " +
-                         format_estimate(ExponentEstimate{}).substr(0, 0) + std::to_string(r.r_max_cells).substr(0, 4) +
+                         std::to_string(r.r_max_cells).substr(0, 4) +
                          "): a cell at R*_max holds " + std::to_string(100 * r.analysis.covered_fraction).substr(0, 4) +
                          " % of a wall's contacts (finite population).");
     }
