@@ -5,18 +5,9 @@
 #include <sstream>
 
 #include "src/errors.h"
+#include "src/text.h"
 
 namespace granforce::dem {
-namespace {
-
-std::string g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-}  // namespace
-
 std::string lammps_deck(const Scene& s) {
   const DemOptions& o = s.options;
   if (s.law.law != "lsd")
@@ -24,27 +15,27 @@ std::string lammps_deck(const Scene& s) {
                      (s.law.law == "hertz" ? std::string("LAMMPS's hertz scales the force by sqrt(R*), granforce's Hertz does not")
                                            : std::string("LAMMPS has no Walton-Braun hysteretic law")) +
                      "); export the scene with --law lsd");
-  const std::string K = g17(s.law.k), G = g17(s.law.gamma);
+  const std::string K = round_trip(s.law.k), G = round_trip(s.law.gamma);
   const std::string law = "granular hooke " + K + " " + G + " tangential linear_nohistory 0 0 damping velocity";
   const double skin = o.skin > 0 ? o.skin : 0.3 * o.r_max / o.radius_ratio;
   std::ostringstream d;
   d << "# LAMMPS deck written by granforce export lammps: the scene of `granforce dem` with\n"
-    << "# N = " << o.particles << ", seed = " << o.seed << ", volume fraction " << g17(o.volume_fraction)
-    << ", radii uniform in [r_max/" << g17(o.radius_ratio) << ", " << g17(o.r_max) << "],\n"
+    << "# N = " << o.particles << ", seed = " << o.seed << ", volume fraction " << round_trip(o.volume_fraction)
+    << ", radii uniform in [r_max/" << round_trip(o.radius_ratio) << ", " << round_trip(o.r_max) << "],\n"
     << "# LSD law k = " << K << ", gamma = " << G << ", protocol " << o.protocol
-    << ", damped MD until Ekin/Epot <= " << g17(o.epsilon) << ".\n"
+    << ", damped MD until Ekin/Epot <= " << round_trip(o.epsilon) << ".\n"
     << "# Run in this directory: mpirun -np K lmp -in " << s.deck << "  (writes " << s.dump << ")\n"
     << "units lj\natom_style sphere 1\ndimension 3\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
     << "read_data " << s.data << "\n"
     << "pair_style granular\npair_coeff * * " << law.substr(9) << "\n"
-    << "neighbor " << g17(skin) << " bin\nneigh_modify delay 0 every 1 check yes\n"
-    << "timestep " << g17(s.dt) << "\n";
+    << "neighbor " << round_trip(skin) << " bin\nneigh_modify delay 0 every 1 check yes\n"
+    << "timestep " << round_trip(s.dt) << "\n";
   const Box& w = s.walls;
   if (o.protocol == "growth") {
     d << "# Walls: the six faces of the box, fixed.\n";
     for (int k = 0; k < 6; ++k) {
       const int ax = k / 2;
-      const std::string pos = g17((k & 1) ? w.hi[ax] : w.lo[ax]);
+      const std::string pos = round_trip((k & 1) ? w.hi[ax] : w.lo[ax]);
       d << "fix w" << kWallNames[k] << " all wall/gran " << law << ' ' << "xyz"[ax] << "plane "
         << ((k & 1) ? "NULL " + pos : pos + " NULL") << " contacts\n";
     }
@@ -52,16 +43,16 @@ std::string lammps_deck(const Scene& s) {
     // Pressure protocol (walls to the box of ν at constant speed), as granforce moves them.
     const Packing start = initial_packing(o);
     const double dist = 0.5 * ((start.box.hi - start.box.lo).x() - (w.hi - w.lo).x());
-    d << "# Walls: planes moving inward at " << g17(s.wall_speed) << " until the box of the volume fraction.\n"
+    d << "# Walls: planes moving inward at " << round_trip(s.wall_speed) << " until the box of the volume fraction.\n"
       << "variable t equal step*dt\n"
-      << "variable d equal \"(v_t*" << g17(s.wall_speed) << "<" << g17(dist) << ")*v_t*" << g17(s.wall_speed) << "+(v_t*"
-      << g17(s.wall_speed) << ">=" << g17(dist) << ")*" << g17(dist) << "\"\n"
+      << "variable d equal \"(v_t*" << round_trip(s.wall_speed) << "<" << round_trip(dist) << ")*v_t*" << round_trip(s.wall_speed) << "+(v_t*"
+      << round_trip(s.wall_speed) << ">=" << round_trip(dist) << ")*" << round_trip(dist) << "\"\n"
       << "variable md equal \"-v_d\"\n";
     for (int k = 0; k < 6; ++k) {
       const int ax = k / 2;
       const double pos = (k & 1) ? start.box.hi[ax] : start.box.lo[ax];
       std::string p[3] = {"0", "0", "0"}, n[3] = {"0", "0", "0"}, mv[3] = {"NULL", "NULL", "NULL"};
-      p[ax] = g17(pos);
+      p[ax] = round_trip(pos);
       n[ax] = (k & 1) ? "-1" : "1";
       mv[ax] = (k & 1) ? "v_md" : "v_d";
       d << "region r" << kWallNames[k] << " plane " << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << n[0] << ' ' << n[1] << ' '
@@ -82,8 +73,8 @@ std::string lammps_deck(const Scene& s) {
   if (o.protocol == "growth") {
     const double s0 = std::cbrt(o.lattice_fraction / o.volume_fraction);
     compression = s.growth_steps;
-    d << "# Growth: radii from " << g17(s0) << " of full size to full size over " << s.growth_steps << " steps.\n"
-      << "variable s equal \"" << g17(s0) << "+" << g17(1.0 - s0) << "*elapsed/" << s.growth_steps << "\"\n"
+    d << "# Growth: radii from " << round_trip(s0) << " of full size to full size over " << s.growth_steps << " steps.\n"
+      << "variable s equal \"" << round_trip(s0) << "+" << round_trip(1.0 - s0) << "*elapsed/" << s.growth_steps << "\"\n"
       << "fix grow all adapt 1 atom diameter v_s scale yes reset no mass no\n"
       << "run " << s.growth_steps << "\nunfix grow\n";
   } else {
@@ -94,9 +85,9 @@ std::string lammps_deck(const Scene& s) {
   }
   const long left = std::max(1L, o.max_steps - compression);
   d << "# Relaxation: damped MD until Ekin/Epot <= epsilon, checked every 100 steps.\n"
-    << "fix halt all halt 100 v_ratio <= " << g17(o.epsilon) << " error continue\n"
+    << "fix halt all halt 100 v_ratio <= " << round_trip(o.epsilon) << " error continue\n"
     << "run " << left << "\nunfix halt\n"
-    << "if \"${ratio} > " << g17(o.epsilon) << "\" then \"print 'granforce: NOT static after " << o.max_steps
+    << "if \"${ratio} > " << round_trip(o.epsilon) << "\" then \"print 'granforce: NOT static after " << o.max_steps
     << " steps: Ekin/Epot = ${ratio}'\" \"quit 1\"\n"
     << "print 'granforce: static, Ekin/Epot = ${ratio}, Epot = ${epot}'\n"
     << "# The static packing with LAMMPS's own wall forces (f_wX[1] contact flag, [2..4] force on the particle),\n"

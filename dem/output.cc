@@ -4,29 +4,20 @@
 #include <ostream>
 
 #include "src/atomic_file.h"
+#include "src/text.h"
 
 namespace granforce::dem {
-namespace {
-
-std::string g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-}  // namespace
-
 void write_lammps_dump(const std::string& path, const Packing& p, long timestep) {
   write_atomically(path, [&](std::ostream& o) {
     o << "ITEM: TIMESTEP\n" << timestep << "\n";
     o << "ITEM: NUMBER OF ATOMS\n" << p.size() << "\n";
     o << (p.box.periodic_xy ? "ITEM: BOX BOUNDS pp pp ff\n" : "ITEM: BOX BOUNDS ff ff ff\n");
-    for (int a = 0; a < 3; ++a) o << g17(p.box.lo[a]) << ' ' << g17(p.box.hi[a]) << '\n';
+    for (int a = 0; a < 3; ++a) o << round_trip(p.box.lo[a]) << ' ' << round_trip(p.box.hi[a]) << '\n';
     o << "ITEM: ATOMS id type radius x y z vx vy vz\n";
     for (Eigen::Index i = 0; i < p.size(); ++i)
-      o << i + 1 << " 1 " << g17(p.radii[i]) << ' ' << g17(p.positions(0, i)) << ' ' << g17(p.positions(1, i)) << ' '
-        << g17(p.positions(2, i)) << ' ' << g17(p.velocities(0, i)) << ' ' << g17(p.velocities(1, i)) << ' '
-        << g17(p.velocities(2, i)) << '\n';
+      o << i + 1 << " 1 " << round_trip(p.radii[i]) << ' ' << round_trip(p.positions(0, i)) << ' ' << round_trip(p.positions(1, i)) << ' '
+        << round_trip(p.positions(2, i)) << ' ' << round_trip(p.velocities(0, i)) << ' ' << round_trip(p.velocities(1, i)) << ' '
+        << round_trip(p.velocities(2, i)) << '\n';
   });
 }
 
@@ -35,11 +26,11 @@ void write_vtk(const std::string& path, const Packing& p) {
     o << "# vtk DataFile Version 3.0\ngranforce dem packing seed " << p.seed << "\nASCII\nDATASET POLYDATA\n";
     o << "POINTS " << p.size() << " double\n";
     for (Eigen::Index i = 0; i < p.size(); ++i)
-      o << g17(p.positions(0, i)) << ' ' << g17(p.positions(1, i)) << ' ' << g17(p.positions(2, i)) << '\n';
+      o << round_trip(p.positions(0, i)) << ' ' << round_trip(p.positions(1, i)) << ' ' << round_trip(p.positions(2, i)) << '\n';
     o << "VERTICES " << p.size() << ' ' << 2 * p.size() << '\n';
     for (Eigen::Index i = 0; i < p.size(); ++i) o << "1 " << i << '\n';
     o << "POINT_DATA " << p.size() << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
-    for (Eigen::Index i = 0; i < p.size(); ++i) o << g17(p.radii[i]) << '\n';
+    for (Eigen::Index i = 0; i < p.size(); ++i) o << round_trip(p.radii[i]) << '\n';
   });
 }
 
@@ -47,16 +38,16 @@ void write_lammps_data(const std::string& path, const Packing& p) {
   write_atomically(path, [&](std::ostream& o) {
     o << "LAMMPS data file from granforce dem (seed " << p.seed << ", law " << p.law.law << ")\n\n";
     o << p.size() << " atoms\n1 atom types\n\n";
-    o << g17(p.box.lo.x()) << ' ' << g17(p.box.hi.x()) << " xlo xhi\n";
-    o << g17(p.box.lo.y()) << ' ' << g17(p.box.hi.y()) << " ylo yhi\n";
-    o << g17(p.box.lo.z()) << ' ' << g17(p.box.hi.z()) << " zlo zhi\n\n";
+    o << round_trip(p.box.lo.x()) << ' ' << round_trip(p.box.hi.x()) << " xlo xhi\n";
+    o << round_trip(p.box.lo.y()) << ' ' << round_trip(p.box.hi.y()) << " ylo yhi\n";
+    o << round_trip(p.box.lo.z()) << ' ' << round_trip(p.box.hi.z()) << " zlo zhi\n\n";
     o << "Atoms # sphere\n\n";
     for (Eigen::Index i = 0; i < p.size(); ++i)
-      o << i + 1 << " 1 " << g17(2.0 * p.radii[i]) << ' ' << g17(p.density) << ' ' << g17(p.positions(0, i)) << ' '
-        << g17(p.positions(1, i)) << ' ' << g17(p.positions(2, i)) << " 0 0 0\n";
+      o << i + 1 << " 1 " << round_trip(2.0 * p.radii[i]) << ' ' << round_trip(p.density) << ' ' << round_trip(p.positions(0, i)) << ' '
+        << round_trip(p.positions(1, i)) << ' ' << round_trip(p.positions(2, i)) << " 0 0 0\n";
     o << "\nVelocities\n\n";
     for (Eigen::Index i = 0; i < p.size(); ++i)
-      o << i + 1 << ' ' << g17(p.velocities(0, i)) << ' ' << g17(p.velocities(1, i)) << ' ' << g17(p.velocities(2, i))
+      o << i + 1 << ' ' << round_trip(p.velocities(0, i)) << ' ' << round_trip(p.velocities(1, i)) << ' ' << round_trip(p.velocities(2, i))
         << " 0 0 0\n";
   });
 }
@@ -67,8 +58,8 @@ void write_contacts_csv(const std::string& path, const std::vector<BulkContact>&
     for (const auto& [k, v] : metadata) o << "# " << k << " = " << v << '\n';
     o << "i,j,px,py,pz,nx,ny,nz,force\n";
     for (const auto& c : contacts)
-      o << c.i << ',' << c.j << ',' << g17(c.point.x()) << ',' << g17(c.point.y()) << ',' << g17(c.point.z()) << ','
-        << g17(c.normal.x()) << ',' << g17(c.normal.y()) << ',' << g17(c.normal.z()) << ',' << g17(c.force) << '\n';
+      o << c.i << ',' << c.j << ',' << round_trip(c.point.x()) << ',' << round_trip(c.point.y()) << ',' << round_trip(c.point.z()) << ','
+        << round_trip(c.normal.x()) << ',' << round_trip(c.normal.y()) << ',' << round_trip(c.normal.z()) << ',' << round_trip(c.force) << '\n';
   });
 }
 

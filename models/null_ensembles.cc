@@ -112,7 +112,7 @@ struct CopulaWall {
 // so the delta-method errors of C(r), which overlapping centres make too small, play no part).
 // Correlated when T exceeds every shuffle's: p = 0.01. Why a test first: a fit to an iid wall's
 // noisy C(r) always finds some amplitude, and that spurious correlation distorts the interval
-// (coverage of t with independent cells fell to 88 %); model no more than the data show.
+// (coverage of t with independent cells fell to 88 % in 60 repetitions); model no more than the data show.
 double correlogram_statistic(const std::vector<WallForceField>& walls) {
   CorrelationOptions co;
   co.corr_bin = 0.5;

@@ -63,7 +63,7 @@ std::vector<SourceSpec> standard_sources() {
       {"GRF exp l=6", "grf", {{"covariance", "exponential"}, {"corr-length", "6"}, {"marginal", "empirical"}}},
       // S(k) ∝ k² at small k for the continuum Gaussian field only: summed over the contact points
       // (on-site variance) and pushed through a skewed marginal, its box-sum variance relative to
-      // shuffled forces was 2.61 / 2.28 / 1.48 / 1.18 at box sides 4 / 8 / 16 / 32, i.e. not
+      // shuffled forces was 2.61 / 2.28 / 1.48 / 1.18 at box sides 4 / 8 / 16 / 32 (measured for issue 10), i.e. not
       // hyperuniform on the wall. The row is named for what it is; the exchange model is the
       // point-hyperuniform source (tests/test_surrogates.cc).
       {"GRF, k² spectrum (continuum only)", "grf", {{"covariance", "hyperuniform"}, {"corr-length", "2"}, {"marginal", "empirical"}, {"prewarp", "false"}}},

@@ -17,7 +17,8 @@
 //     <n>(R) is a mean over many cells and nearly exact, while δ_α (a range or a quantile spread
 //     of few cells) carries the noise; least squares of ln<n> on ln δ puts the noise in the
 //     regressor and attenuates |s| (regression dilution, towards the paper's -1.5). Measured on
-//     iid forces with independent cells: -1.81 the old way, -2.05 this way.
+//     iid forces with independent cells: -1.81 the old way, -2.06 this way
+//     (tests/test_interval_coverage.cc, 2000 repetitions).
 //   t of σ_P/μ_P ∝ R*^t: ln(σ_P/μ_P) on ln R* (R* is exact).
 // Both by src/power_law.h (least squares in log space).
 //

@@ -10,6 +10,7 @@
 
 #include "src/atomic_file.h"
 #include "src/errors.h"
+#include "src/text.h"
 
 namespace granforce {
 namespace {
@@ -42,12 +43,6 @@ double parse_number(const std::string& token, const std::string& where, const ch
     throw InputError(where + ": " + what + " " + quoted(t) + " is not a number");
   if (!std::isfinite(v)) throw InputError(where + ": " + what + " is " + quoted(t) + " (must be finite)");
   return v;
-}
-
-std::string fmt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
 }
 
 }  // namespace
@@ -227,9 +222,9 @@ std::vector<WallForceField> read_field_csvs(const std::vector<std::string>& path
 }
 
 void format_field_csv(std::ostream& out, const WallForceField& f) {
-  out << "# lx = " << fmt(f.wall.lx) << "\n";
-  out << "# ly = " << fmt(f.wall.ly) << "\n";
-  out << "# r_max = " << fmt(f.wall.r_max) << "\n";
+  out << "# lx = " << round_trip(f.wall.lx) << "\n";
+  out << "# ly = " << round_trip(f.wall.ly) << "\n";
+  out << "# r_max = " << round_trip(f.wall.r_max) << "\n";
   if (f.wall.periodic) out << "# periodic = true\n";  // absent means false: old files keep their bytes
   out << "# source = " << f.provenance.source << "\n";
   out << "# seed = " << f.provenance.seed << "\n";
@@ -239,8 +234,8 @@ void format_field_csv(std::ostream& out, const WallForceField& f) {
     if (k != "granforce_version" && k != "contacts") out << "# " << k << " = " << v << "\n";
   out << "x,y,radius,force\n";
   for (Eigen::Index i = 0; i < f.size(); ++i)
-    out << fmt(f.positions(0, i)) << ',' << fmt(f.positions(1, i)) << ',' << fmt(f.radii[i]) << ','
-        << fmt(f.forces[i]) << '\n';
+    out << round_trip(f.positions(0, i)) << ',' << round_trip(f.positions(1, i)) << ',' << round_trip(f.radii[i]) << ','
+        << round_trip(f.forces[i]) << '\n';
 }
 
 void write_field_csv(const std::string& path, const WallForceField& f) {

@@ -1,13 +1,9 @@
 #include "src/pressure_cells.h"
 
-#include <algorithm>
 #include <cmath>
-#include <numeric>
-#include <sstream>
 
 #include "src/cell_layout.h"
 #include "src/errors.h"
-#include "src/rng.h"
 
 namespace granforce {
 namespace {

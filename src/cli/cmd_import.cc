@@ -15,17 +15,12 @@
 #include "src/output_set.h"
 #include "src/cli/commands.h"
 #include "src/errors.h"
+#include "src/text.h"
 #include "src/field_csv.h"
 #include "src/json_summary.h"
 
 namespace granforce::cli {
 namespace {
-
-std::string g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 // What every importer hands to the common writer.
 struct Imported {
@@ -52,15 +47,15 @@ void write_import(const Imported& im, const std::string& out) {
                      "(or give the engine's wall-contact output; see --help)");
   std::map<std::string, std::string> params = im.parameters;
   params["N"] = std::to_string(p.size());
-  params["volume_fraction"] = g17(p.volume_fraction());
-  params["r_min_sample"] = g17(p.radii.minCoeff());
-  params["r_max_sample"] = g17(p.radii.maxCoeff());
-  params["box"] = g17(p.box.lo.x()) + " " + g17(p.box.hi.x()) + " " + g17(p.box.lo.y()) + " " + g17(p.box.hi.y()) + " " +
-                  g17(p.box.lo.z()) + " " + g17(p.box.hi.z());
+  params["volume_fraction"] = round_trip(p.volume_fraction());
+  params["r_min_sample"] = round_trip(p.radii.minCoeff());
+  params["r_max_sample"] = round_trip(p.radii.maxCoeff());
+  params["box"] = round_trip(p.box.lo.x()) + " " + round_trip(p.box.hi.x()) + " " + round_trip(p.box.lo.y()) + " " + round_trip(p.box.hi.y()) + " " +
+                  round_trip(p.box.lo.z()) + " " + round_trip(p.box.hi.z());
   std::array<WallForceField, 6> fields;
   std::array<dem::EngineWallSums, 6> sums;
   Json results;
-  const std::string rebuilt = "reconstructed k*delta (LSD, k = " + g17(im.kn) + "): the input has no engine wall forces for this wall";
+  const std::string rebuilt = "reconstructed k*delta (LSD, k = " + round_trip(im.kn) + "): the input has no engine wall forces for this wall";
   if (im.kn > 0) {
     dem::Packing q = p;
     q.law.law = "lsd";
@@ -256,7 +251,7 @@ void add_mercurydpm(CLI::App* imp) {
     im.parameters["fstat"] = a->fstat;
     im.parameters["data"] = a->data;
     im.input_files = {a->fstat, a->data};
-    im.parameters["time"] = g17(mi.time);
+    im.parameters["time"] = round_trip(mi.time);
     Json idx;
     for (int w = 0; w < 6; ++w) idx[dem::kWallNames[w]] = mi.wall_index[w];
     im.inputs = {{"fstat", a->fstat}, {"data", a->data}, {"walls", a->walls}, {"seed", a->seed}, {"time", mi.time},
