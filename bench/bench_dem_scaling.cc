@@ -2,8 +2,9 @@
 // force-loop throughput with 1 and 2 threads, all in one run.
 //   build/bin/bench_dem_scaling [--scale] [--threads T] [--seed S] [--relax md|fire|lbfgs]
 //     [--sizes N1,N2,...]
-//   build/bin/bench_dem_scaling --rate-only N [--steps K]   (throughput alone, on a packing of N
-//     relaxed only to Ekin/Epot <= 1e-3: a quick measurement, and the one to profile)
+//   build/bin/bench_dem_scaling --rate-only N [--steps K] [--slab LX,LY,LZ]   (throughput alone, on
+//     a packing of N relaxed only to Ekin/Epot <= 1e-3: a quick measurement, and the one to
+//     profile; --slab makes it a box of that shape, periodic in x and y, N = 0 taking N from it)
 // Default sizes N = 8000, 20000, 100000 (--sizes replaces them); --scale adds 10^6. Scene: the
 // `granforce dem` defaults (cube, ratio 2, ν = 0.68, LSD, growth + FIRE; --relax picks the
 // relaxation). Goals read as ratios within this run:
@@ -14,6 +15,7 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -89,6 +91,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::string relax = "fire";
   std::vector<long> sizes;
+  std::array<double, 3> slab = {0, 0, 0};
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--scale"))
       scale = true;
@@ -100,29 +103,42 @@ int main(int argc, char** argv) {
       rate_steps = std::atoi(argv[++a]);
     else if (!std::strcmp(argv[a], "--seed") && a + 1 < argc)
       seed = std::strtoull(argv[++a], nullptr, 10);
-    else if (!std::strcmp(argv[a], "--relax") && a + 1 < argc)
+    else if (!std::strcmp(argv[a], "--slab") && a + 1 < argc) {
+      char tail = 0;
+      if (std::sscanf(argv[++a], "%lf,%lf,%lf%c", &slab[0], &slab[1], &slab[2], &tail) != 3 || !(slab[0] > 0) ||
+          !(slab[1] > 0) || !(slab[2] > 0)) {
+        std::fprintf(stderr, "bench_dem_scaling: --slab: expected LX,LY,LZ (three positive numbers), got '%s'\n",
+                     argv[a]);
+        return 2;
+      }
+    } else if (!std::strcmp(argv[a], "--relax") && a + 1 < argc)
       relax = argv[++a];
     else if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc) {
       for (char* t = std::strtok(argv[++a], ","); t; t = std::strtok(nullptr, ",")) sizes.push_back(std::atol(t));
     } else {
       std::fprintf(stderr,
                    "bench_dem_scaling: unknown argument '%s' (--scale, --threads T, --seed S, --relax md|fire|lbfgs, "
-                   "--sizes N1,N2,..., --rate-only N, --steps K)\n",
+                   "--sizes N1,N2,..., --rate-only N, --steps K, --slab LX,LY,LZ)\n",
                    argv[a]);
       return 2;
     }
   }
-  if (rate_only > 0) {
+  if (rate_only > 0 || slab[0] > 0) {
     DemOptions o;
     o.particles = rate_only;
+    if (slab[0] > 0) {
+      o.box = slab;
+      o.periodic_xy = true;
+    }
     o.seed = seed;
     o.threads = threads;
     o.epsilon = 1e-3;
     o.residual = 0;
     const double t0 = now_s();
     DemResult r = make_packing(o);
-    std::printf("# packing N = %ld (Ekin/Epot <= 1e-3): %ld steps, %.1f s, peak RSS %.0f MB\n", rate_only,
-                r.stats.steps, now_s() - t0, peak_rss_mb());
+    std::printf("# packing N = %ld%s (Ekin/Epot <= 1e-3): %ld steps, %.1f s, peak RSS %.0f MB\n",
+                static_cast<long>(r.packing.size()), o.periodic_xy ? ", periodic slab" : "", r.stats.steps,
+                now_s() - t0, peak_rss_mb());
     print_rates(r.packing, r.stats.dt, seed, rate_steps);
     return 0;
   }

@@ -11,6 +11,9 @@
 //   the next chunk (kept in the chunk's spill buffer and added after a barrier). Every sum is thus
 //   in an order fixed by the list alone: forces, energies and wall loads do not depend on which
 //   thread ran which chunk, nor on the thread count.
+// - A periodic box's wrap pairs (dem/neighbour_list.h) are in both particles' wrap rows: each side
+//   adds its own force and half the pair's energy, and writes nothing to the other, so they too
+//   are summed in list order.
 // - Walls repel with the same law and parameters as pairs (reduced mass of a wall contact is m_i).
 // - Per-contact history (Law::history_size values) is kept per list entry and per particle-wall
 //   pair, and carried across rebuilds by particle ids.
@@ -38,7 +41,7 @@ template <bool Periodic>
 inline PairGap pair_gap(const double* __restrict x, const double* __restrict y, const double* __restrict z,
                         const double* __restrict r, const MinimumImage& mi, long i, long j) {
   double dx = x[i] - x[j], dy = y[i] - y[j];
-  if constexpr (Periodic) mi.wrap(dx, dy);
+  if constexpr (Periodic) mi.wrap_near(dx, dy);  // the engine's centres: within 1.5 periods
   const double dz = z[i] - z[j];
   return {dx, dy, dz, dx * dx + dy * dy + dz * dz, r[i] + r[j]};
 }
@@ -85,11 +88,16 @@ class ContactLoop {
     if constexpr (H > 0) {
       old_hist_.clear();
       if (!list.empty())
-        for (int i = 0; i < s.size(); ++i)
+        for (int i = 0; i < s.size(); ++i) {
           for (long k = list.row_begin(i); k < list.row_end(i); ++k) {
             const double h = hist_[static_cast<std::size_t>(k) * H];
             if (h > 0) old_hist_[pair_key(s.id[i], s.id[list.neighbour(k)])] = h;
           }
+          for (long k = list.wrap_begin(i); k < list.wrap_end(i); ++k) {  // both sides hold the same value
+            const double h = wrap_hist_[static_cast<std::size_t>(k) * H];
+            if (h > 0) old_hist_[pair_key(s.id[i], s.id[list.wrap_neighbour(k)])] = h;
+          }
+        }
       const int n = s.size();
       std::vector<double> tmp(wall_hist_.size());
       for (int q = 0; q < n; ++q)
@@ -106,12 +114,18 @@ class ContactLoop {
     chunk_scalars_.resize(static_cast<std::size_t>(list.chunks()) * kScalars);
     if constexpr (H > 0) {
       hist_.assign(list.entries() * H, 0.0);
+      wrap_hist_.assign(list.wrap_entries() * H, 0.0);
       if (!old_hist_.empty())
-        for (int i = 0; i < s.size(); ++i)
+        for (int i = 0; i < s.size(); ++i) {
           for (long k = list.row_begin(i); k < list.row_end(i); ++k) {
             auto it = old_hist_.find(pair_key(s.id[i], s.id[list.neighbour(k)]));
             if (it != old_hist_.end()) hist_[static_cast<std::size_t>(k) * H] = it->second;
           }
+          for (long k = list.wrap_begin(i); k < list.wrap_end(i); ++k) {
+            auto it = old_hist_.find(pair_key(s.id[i], s.id[list.wrap_neighbour(k)]));
+            if (it != old_hist_.end()) wrap_hist_[static_cast<std::size_t>(k) * H] = it->second;
+          }
+        }
       old_hist_.clear();
     }
   }
@@ -147,6 +161,8 @@ class ContactLoop {
     const double* __restrict pvz = s.vz.data();
     const long* __restrict row = list.rows();
     const int* __restrict nbr = list.neighbours();
+    const long* __restrict wrow = list.wrap_rows();
+    const int* __restrict wnbr = list.wrap_neighbours();
 #pragma omp parallel num_threads(threads)
     {
       double hist_dummy[H > 0 ? H : 1] = {};
@@ -194,6 +210,28 @@ class ContactLoop {
             ep += Law::energy(params_, delta, hist);
             if (delta > maxov) maxov = delta;
           }
+          if constexpr (Periodic)
+            for (long k = wrow[i], kend = wrow[i + 1]; k < kend; ++k) {  // i's own side only
+              const int j = wnbr[k];
+              const PairGap g = pair_gap<Periodic>(px, py, pz, pr, mi, i, j);
+              double* hist = H > 0 ? &wrap_hist_[static_cast<std::size_t>(k) * H] : hist_dummy;
+              if (!g.touching()) {
+                if constexpr (H > 0) hist[0] = 0.0;
+                continue;
+              }
+              const double d = std::sqrt(g.d2);
+              const double inv_d = 1.0 / d;
+              const double nx = g.dx * inv_d, ny = g.dy * inv_d, nz = g.dz * inv_d;
+              const double delta = g.rs - d;
+              double delta_dot = 0;
+              if constexpr (Damping) delta_dot = -((vxi - pvx[j]) * nx + (vyi - pvy[j]) * ny + (vzi - pvz[j]) * nz);
+              const double f = Law::force(params_, delta, delta_dot, hist);
+              fxi += f * nx;
+              fyi += f * ny;
+              fzi += f * nz;
+              ep += 0.5 * Law::energy(params_, delta, hist);
+              if (delta > maxov) maxov = delta;
+            }
           double gap[6];
           wall_gaps(xi, yi, zi, box, gap);
           const double vel[3] = {vxi, vyi, vzi};
@@ -260,6 +298,17 @@ class ContactLoop {
         const double d = std::sqrt(g.d2);
         visit(i, j, d, g.rs - d, Law::force(params_, g.rs - d, 0.0, h));  // elastic part (static state)
       }
+    for (int i = 0; i < s.size(); ++i)  // wrap pairs once, from the lower slot
+      for (long k = list.wrap_begin(i); k < list.wrap_end(i); ++k) {
+        const int j = list.wrap_neighbour(k);
+        if (j < i) continue;
+        const PairGap g = pair_gap(s, mi, i, j);
+        if (!g.touching()) continue;
+        double h[H > 0 ? H : 1] = {};
+        if constexpr (H > 0) std::copy_n(&wrap_hist_[static_cast<std::size_t>(k) * H], H, h);
+        const double d = std::sqrt(g.d2);
+        visit(i, j, d, g.rs - d, Law::force(params_, g.rs - d, 0.0, h));
+      }
   }
 
   // Each particle-wall contact: visit(slot, wall index, overlap, elastic force).
@@ -287,7 +336,7 @@ class ContactLoop {
   }
 
   Params params_;
-  std::vector<double> hist_, wall_hist_;
+  std::vector<double> hist_, wrap_hist_, wall_hist_;
   std::unordered_map<std::uint64_t, double> old_hist_;
   std::vector<double> spill_;          // per chunk: reaction forces on the next span slots
   std::vector<double> chunk_scalars_;  // per chunk: energy, max overlap, six wall forces

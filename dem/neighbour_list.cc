@@ -15,6 +15,8 @@ NeighbourList::NeighbourList(int n, double skin, int threads) : n_(n), skin_(ski
   order_.resize(N);
   count_.assign(N, 0);
   start_.assign(N + 1, 0);
+  wrap_count_.assign(N, 0);
+  wrap_start_.assign(N + 1, 0);
 }
 
 const std::vector<int>& NeighbourList::sort(const ParticleState& s, const Box& box) {
@@ -32,14 +34,24 @@ const std::vector<int>& NeighbourList::sort(const ParticleState& s, const Box& b
   }
   const double cs[3] = {L[0] / nc[0], L[1] / nc[1], L[2] / nc[2]};
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  // Cell order (the header says why): walled x, y, z from fastest to slowest; periodic z, the
+  // shorter periodic axis, the longer one (x on a tie).
+  if (box.periodic_xy) {
+    axis_fast_ = 2;
+    axis_slow_ = L[1] > L[0] ? 1 : 0;
+    axis_mid_ = 1 - axis_slow_;
+  } else {
+    axis_fast_ = 0, axis_mid_ = 1, axis_slow_ = 2;
+  }
+  const int af = axis_fast_, am = axis_mid_, as = axis_slow_;
   cell_start_.assign(ncell + 1, 0);
   auto cell_coord = [&](double v, int a) {
     int c = static_cast<int>(std::floor((v - box.lo[a]) / cs[a]));
     return std::clamp(c, 0, nc[a] - 1);
   };
   for (int i = 0; i < n_; ++i) {
-    const int cx = cell_coord(s.x[i], 0), cy = cell_coord(s.y[i], 1), cz = cell_coord(s.z[i], 2);
-    cell_of_[i] = (static_cast<long>(cz) * nc[1] + cy) * nc[0] + cx;
+    const int c[3] = {cell_coord(s.x[i], 0), cell_coord(s.y[i], 1), cell_coord(s.z[i], 2)};
+    cell_of_[i] = (static_cast<long>(c[as]) * nc[am] + c[am]) * nc[af] + c[af];
     ++cell_start_[cell_of_[i] + 1];
   }
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -92,12 +104,14 @@ void NeighbourList::rows_walled(const ParticleState& s) {
   }
 }
 
-// Periodic in x and y (Box::periodic_xy): the stencil's cells wrap, so the slot ranges of one
-// stencil row are up to two per row, and "j > i" is tested per pair (the row order no longer
-// gives it). Distances are minimum-image. Needs at least 3 cells across each periodic axis, so
-// that no cell enters the stencil twice.
+// Periodic in x and y (Box::periodic_xy), cells ordered z (fast, walled), mid, slow (both
+// periodic). The stencil's mid and slow cells wrap; each stencil row is one contiguous range of
+// slots along z. Pairs through a cell reached across the slow axis's period go to the wrap list,
+// from both sides (no "j > i"); the others are the half list, "j > i" tested per pair (the wrap
+// along mid breaks the row order's guarantee). Distances are minimum-image. Needs at least 3 cells
+// across each periodic axis, so that no cell enters the stencil twice.
 void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
-  const int* nc = nc_;
+  const int nf = nc_[axis_fast_], nm = nc_[axis_mid_], ns = nc_[axis_slow_];
   const double* x = s.x.data();
   const double* y = s.y.data();
   const double* z = s.z.data();
@@ -105,50 +119,55 @@ void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
   const MinimumImage mi(box);
   for (;;) {
     scratch_.resize(static_cast<std::size_t>(n_) * cap_);
-    int overflow = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow)
+    wrap_scratch_.resize(static_cast<std::size_t>(n_) * wrap_cap_);
+    int overflow = 0, wrap_overflow = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow, wrap_overflow)
     for (int i = 0; i < n_; ++i) {
       const long c = cell_of_[i];
-      const int cx = static_cast<int>(c % nc[0]), cy = static_cast<int>((c / nc[0]) % nc[1]),
-                cz = static_cast<int>(c / (static_cast<long>(nc[0]) * nc[1]));
+      const int cf = static_cast<int>(c % nf), cm = static_cast<int>((c / nf) % nm),
+                cs = static_cast<int>(c / (static_cast<long>(nf) * nm));
       const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
-      // x ranges of cells cx-1..cx+1 with wrap: one or two contiguous pieces.
-      int xr[2][2];
-      int nxr = 0;
-      if (cx - 1 >= 0 && cx + 1 < nc[0]) {
-        xr[nxr][0] = cx - 1, xr[nxr][1] = cx + 1, ++nxr;
-      } else if (cx - 1 < 0) {
-        xr[nxr][0] = 0, xr[nxr][1] = cx + 1, ++nxr;
-        xr[nxr][0] = nc[0] - 1, xr[nxr][1] = nc[0] - 1, ++nxr;
-      } else {
-        xr[nxr][0] = cx - 1, xr[nxr][1] = nc[0] - 1, ++nxr;
-        xr[nxr][0] = 0, xr[nxr][1] = 0, ++nxr;
-      }
-      int cnt = 0;
+      const int f_lo = std::max(0, cf - 1), f_hi = std::min(nf - 1, cf + 1);
+      int cnt = 0, wcnt = 0;
       int* nb = &scratch_[static_cast<std::size_t>(i) * cap_];
-      const int last = cap_ - 1;
-      for (int ez = std::max(0, cz - 1); ez <= std::min(nc[2] - 1, cz + 1); ++ez)
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int ey = (cy + dy + nc[1]) % nc[1];
-          const long row = (static_cast<long>(ez) * nc[1] + ey) * nc[0];
-          for (int q = 0; q < nxr; ++q) {
-            const long j0 = std::max<long>(i + 1, cell_start_[row + xr[q][0]]);
-            const long j1 = cell_start_[row + xr[q][1] + 1];
-            for (long j = j0; j < j1; ++j) {
-              double dx = xi - x[j], dy2 = yi - y[j];
-              mi.wrap(dx, dy2);
+      int* wb = &wrap_scratch_[static_cast<std::size_t>(i) * wrap_cap_];
+      const int last = cap_ - 1, wlast = wrap_cap_ - 1;
+      for (int ds = -1; ds <= 1; ++ds) {
+        const bool across = cs + ds < 0 || cs + ds >= ns;
+        const int es = (cs + ds + ns) % ns;
+        for (int dm = -1; dm <= 1; ++dm) {
+          const int em = (cm + dm + nm) % nm;
+          const long row = (static_cast<long>(es) * nm + em) * nf;
+          const long j1 = cell_start_[row + f_hi + 1];
+          if (across) {
+            for (long j = cell_start_[row + f_lo]; j < j1; ++j) {
+              double dx = xi - x[j], dy = yi - y[j];
+              mi.wrap_near(dx, dy);
               const double dz = zi - z[j];
               const double rc = ri + r[j] + skin_;
-              nb[std::min(cnt, last)] = static_cast<int>(j);
-              cnt += dx * dx + dy2 * dy2 + dz * dz < rc * rc ? 1 : 0;
+              wb[std::min(wcnt, wlast)] = static_cast<int>(j);
+              wcnt += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
+            }
+          } else {
+            for (long j = std::max<long>(i + 1, cell_start_[row + f_lo]); j < j1; ++j) {
+              double dx = xi - x[j], dy = yi - y[j];
+              mi.wrap_near(dx, dy);
+              const double dz = zi - z[j];
+              const double rc = ri + r[j] + skin_;
+              nb[std::min(cnt, last)] = static_cast<int>(j);  // branch-free append (rows_walled)
+              cnt += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
             }
           }
         }
+      }
       count_[i] = cnt;
+      wrap_count_[i] = wcnt;
       overflow = std::max(overflow, cnt);
+      wrap_overflow = std::max(wrap_overflow, wcnt);
     }
-    if (overflow < cap_) break;
-    cap_ = overflow + 16;
+    if (overflow < cap_ && wrap_overflow < wrap_cap_) break;
+    if (overflow >= cap_) cap_ = overflow + 16;
+    if (wrap_overflow >= wrap_cap_) wrap_cap_ = wrap_overflow + 16;
   }
 }
 
@@ -162,6 +181,7 @@ void NeighbourList::build(const ParticleState& s, const Box& box) {
     rows_periodic(s, box);
   } else {
     rows_walled(s);
+    std::fill(wrap_count_.begin(), wrap_count_.end(), 0);
   }
   start_[0] = 0;
   for (int i = 0; i < n_; ++i) start_[i + 1] = start_[i] + count_[i];
@@ -169,6 +189,13 @@ void NeighbourList::build(const ParticleState& s, const Box& box) {
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (int i = 0; i < n_; ++i)
     std::copy_n(scratch_.data() + static_cast<std::size_t>(i) * cap_, count_[i], nbr_.data() + start_[i]);
+  wrap_start_[0] = 0;
+  for (int i = 0; i < n_; ++i) wrap_start_[i + 1] = wrap_start_[i] + wrap_count_[i];
+  wrap_nbr_.resize(static_cast<std::size_t>(wrap_start_[n_]));
+  if (!wrap_nbr_.empty())
+    for (int i = 0; i < n_; ++i)
+      std::copy_n(wrap_scratch_.data() + static_cast<std::size_t>(i) * wrap_cap_, wrap_count_[i],
+                  wrap_nbr_.data() + wrap_start_[i]);
   // Chunks for the force loop: at least `span` rows each, about kMaxChunks at most, and a fixed
   // function of the list alone.
   long span = 1;
@@ -202,6 +229,12 @@ std::vector<std::pair<long, long>> NeighbourList::listed_pairs(const std::vector
       const long a = ids[i], b = ids[nbr_[k]];
       out.emplace_back(std::min(a, b), std::max(a, b));
     }
+  for (int i = 0; i < n_; ++i)  // each wrap pair is in both rows: once, from its lower slot
+    for (long k = wrap_start_[i]; k < wrap_start_[i + 1]; ++k)
+      if (wrap_nbr_[k] > i) {
+        const long a = ids[i], b = ids[wrap_nbr_[k]];
+        out.emplace_back(std::min(a, b), std::max(a, b));
+      }
   std::sort(out.begin(), out.end());
   return out;
 }

@@ -6,6 +6,12 @@
 // - Half list: each pair once, j > i by slot, for Newton's third law as LAMMPS's `newton on`.
 //   Slots are in cell order, so "j > i" is the half stencil: cells before i's own are never scanned.
 // - Packed (CSR) rows, so the force loop streams through the list.
+// - A periodic box (walls only at z0, z1) orders its cells with z fastest and the longer periodic
+//   axis slowest, so that a thin slab still has many chunks (z slowest would leave a 12 r_max slab
+//   with about three, and two threads with one of them idle a third of the time). Pairs that touch
+//   across the slow axis's period would then be N slots apart; they are kept apart, in a full
+//   "wrap" list (each side lists the other and takes only its own force), so reactions never
+//   reach further than `span`. A walled box keeps x fastest and z slowest.
 // - Chunks of at least `span` rows, a fixed function of the list alone (not of the threads): the
 //   force loop adds every reaction force in an order fixed by the list (dem/contact_loop.h).
 // - The list stays valid while 2·(max displacement) + 2·(max radius growth) since the build is
@@ -37,9 +43,17 @@ class NeighbourList {
   long row_begin(int i) const { return start_[i]; }
   long row_end(int i) const { return start_[i + 1]; }
   int neighbour(long k) const { return nbr_[k]; }
+  // The wrap list (periodic boxes only; empty rows otherwise): row i holds every j that touches i
+  // only across the slow periodic axis, and j's row holds i.
+  long wrap_begin(int i) const { return wrap_start_[i]; }
+  long wrap_end(int i) const { return wrap_start_[i + 1]; }
+  int wrap_neighbour(long k) const { return wrap_nbr_[k]; }
+  const long* wrap_rows() const { return wrap_start_.data(); }
+  const int* wrap_neighbours() const { return wrap_nbr_.data(); }
+  std::size_t wrap_entries() const { return wrap_nbr_.size(); }
   const long* rows() const { return start_.data(); }  // row i is [rows()[i], rows()[i + 1])
   const int* neighbours() const { return nbr_.data(); }
-  bool empty() const { return nbr_.empty(); }
+  bool empty() const { return nbr_.empty() && wrap_nbr_.empty(); }
   std::size_t entries() const { return nbr_.size(); }
 
   long span() const { return span_; }    // rows reach at most span - 1 slots ahead
@@ -65,7 +79,10 @@ class NeighbourList {
   std::vector<int> order_;
   std::vector<int> nbr_, count_, scratch_;  // nbr_: row i is [start_[i], start_[i+1])
   std::vector<long> start_;
-  int cap_ = 32;
+  std::vector<int> wrap_nbr_, wrap_count_, wrap_scratch_;  // the wrap list, likewise
+  std::vector<long> wrap_start_;
+  int cap_ = 32, wrap_cap_ = 8;
+  int axis_fast_ = 0, axis_mid_ = 1, axis_slow_ = 2;  // cell order: index = (slow · mid + mid) · fast + fast
   long span_ = 1, chunk_ = 1;
   int nchunks_ = 1;
   std::vector<double> x0_, y0_, z0_, r0_;

@@ -34,14 +34,30 @@ struct Box {
   Eigen::Vector3d lengths() const { return hi - lo; }
 };
 
-// Minimum-image convention along the periodic axes of a box (x and y when periodic_xy).
+// Minimum-image convention along the periodic axes of a box (x and y when periodic_xy):
+// d − L·round(d/L). Why the fast path: without SSE4.1, std::round is a libm call, which was 12 % of a
+// slab's DEM run (perf); within half a period (every pair the engine lists, since positions are
+// wrapped at each rebuild) round(d/L) is 0, and up to 1.5 periods it is ±1, so d and d ∓ L are the
+// same numbers the formula gives (only at |d| = L/2 exactly, no contact, may the sign differ).
 struct MinimumImage {
   bool periodic;
   double lx, ly;
   explicit MinimumImage(const Box& b) : periodic(b.periodic_xy), lx(b.hi.x() - b.lo.x()), ly(b.hi.y() - b.lo.y()) {}
+  static double wrap1(double d, double l) {
+    const double half = 0.5 * l;
+    if (d < half && d > -half) return d;
+    if (d < 1.5 * l && d > -1.5 * l) return d > 0 ? d - l : d + l;
+    return d - l * std::round(d / l);
+  }
   void wrap(double& dx, double& dy) const {
-    dx -= lx * std::round(dx / lx);
-    dy -= ly * std::round(dy / ly);
+    dx = wrap1(dx, lx);
+    dy = wrap1(dy, ly);
+  }
+  // The same for |d| < 1.5 L, as selects the compiler makes branch-free: the engine's case (its
+  // centres are wrapped into the box at every rebuild and move less than a skin between them).
+  void wrap_near(double& dx, double& dy) const {
+    dx = dx > 0.5 * lx ? dx - lx : (dx < -0.5 * lx ? dx + lx : dx);
+    dy = dy > 0.5 * ly ? dy - ly : (dy < -0.5 * ly ? dy + ly : dy);
   }
 };
 

@@ -25,6 +25,16 @@ Packing dense_start(long n) {
   o.seed = 3;
   return initial_packing(o);
 }
+// The same in a slab 60 × 60 × 12 r_max, periodic in x and y (N = 12 100): the wrap list's pairs
+// (dem/neighbour_list.h) run too.
+Packing periodic_slab_start() {
+  DemOptions o;
+  o.box = {60, 60, 12};
+  o.periodic_xy = true;
+  o.volume_fraction = 0.55;
+  o.seed = 3;
+  return initial_packing(o);
+}
 
 struct Trajectory {
   std::vector<double> x, y, z, vx, fx;
@@ -57,7 +67,10 @@ Trajectory run_md(const Packing& p, int threads, int steps) {
 
 TEST_CASE("1 and 2 threads: identical positions, forces, energies and wall loads after MD with rebuilds", "[unit]") {
   // N = 8000: the engine uses a second thread only from 2 · Engine::kMinPerThread particles.
-  const Packing p = dense_start(8000);
+  const bool periodic = GENERATE(false, true);
+  CAPTURE(periodic);
+  const Packing p = periodic ? periodic_slab_start() : dense_start(8000);
+  REQUIRE(p.box.periodic_xy == periodic);
   const Trajectory one = run_md(p, 1, 60), two = run_md(p, 2, 60);
   REQUIRE(one.threads == 1);
   REQUIRE(two.threads == 2);
