@@ -178,13 +178,12 @@ class ContactLoop {
           const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
           const double vxi = pvx[i], vyi = pvy[i], vzi = pvz[i];
           double fxi = 0, fyi = 0, fzi = 0;
-          for (long k = row[i], kend = row[i + 1]; k < kend; ++k) {
-            const int j = nbr[k];
+          // The contact of i and j, if they touch: force on i (gx, gy, gz) and the pair's energy.
+          auto contact = [&](int j, double* hist, double& gx, double& gy, double& gz, double& energy) {
             const PairGap g = pair_gap<Periodic>(px, py, pz, pr, mi, i, j);
-            double* hist = H > 0 ? &hist_[static_cast<std::size_t>(k) * H] : hist_dummy;
             if (!g.touching()) {
               if constexpr (H > 0) hist[0] = 0.0;
-              continue;
+              return false;
             }
             const double d = std::sqrt(g.d2);
             const double inv_d = 1.0 / d;
@@ -193,7 +192,15 @@ class ContactLoop {
             double delta_dot = 0;
             if constexpr (Damping) delta_dot = -((vxi - pvx[j]) * nx + (vyi - pvy[j]) * ny + (vzi - pvz[j]) * nz);
             const double f = Law::force(params_, delta, delta_dot, hist);
-            const double gx = f * nx, gy = f * ny, gz = f * nz;
+            gx = f * nx, gy = f * ny, gz = f * nz;
+            energy = Law::energy(params_, delta, hist);
+            if (delta > maxov) maxov = delta;
+            return true;
+          };
+          for (long k = row[i], kend = row[i + 1]; k < kend; ++k) {
+            const int j = nbr[k];
+            double gx, gy, gz, energy;
+            if (!contact(j, H > 0 ? &hist_[static_cast<std::size_t>(k) * H] : hist_dummy, gx, gy, gz, energy)) continue;
             fxi += gx;
             fyi += gy;
             fzi += gz;
@@ -207,30 +214,18 @@ class ContactLoop {
               q[1] -= gy;
               q[2] -= gz;
             }
-            ep += Law::energy(params_, delta, hist);
-            if (delta > maxov) maxov = delta;
+            ep += energy;
           }
           if constexpr (Periodic)
             for (long k = wrow[i], kend = wrow[i + 1]; k < kend; ++k) {  // i's own side only
-              const int j = wnbr[k];
-              const PairGap g = pair_gap<Periodic>(px, py, pz, pr, mi, i, j);
-              double* hist = H > 0 ? &wrap_hist_[static_cast<std::size_t>(k) * H] : hist_dummy;
-              if (!g.touching()) {
-                if constexpr (H > 0) hist[0] = 0.0;
+              double gx, gy, gz, energy;
+              if (!contact(wnbr[k], H > 0 ? &wrap_hist_[static_cast<std::size_t>(k) * H] : hist_dummy, gx, gy, gz,
+                           energy))
                 continue;
-              }
-              const double d = std::sqrt(g.d2);
-              const double inv_d = 1.0 / d;
-              const double nx = g.dx * inv_d, ny = g.dy * inv_d, nz = g.dz * inv_d;
-              const double delta = g.rs - d;
-              double delta_dot = 0;
-              if constexpr (Damping) delta_dot = -((vxi - pvx[j]) * nx + (vyi - pvy[j]) * ny + (vzi - pvz[j]) * nz);
-              const double f = Law::force(params_, delta, delta_dot, hist);
-              fxi += f * nx;
-              fyi += f * ny;
-              fzi += f * nz;
-              ep += 0.5 * Law::energy(params_, delta, hist);
-              if (delta > maxov) maxov = delta;
+              fxi += gx;
+              fyi += gy;
+              fzi += gz;
+              ep += 0.5 * energy;
             }
           double gap[6];
           wall_gaps(xi, yi, zi, box, gap);

@@ -138,26 +138,22 @@ void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
         for (int dm = -1; dm <= 1; ++dm) {
           const int em = (cm + dm + nm) % nm;
           const long row = (static_cast<long>(es) * nm + em) * nf;
-          const long j1 = cell_start_[row + f_hi + 1];
-          if (across) {
-            for (long j = cell_start_[row + f_lo]; j < j1; ++j) {
+          const long j0 = cell_start_[row + f_lo], j1 = cell_start_[row + f_hi + 1];
+          // Branch-free append (rows_walled): the spare slot is overwritten unless the pair is kept.
+          auto scan = [&](long from, int* buf, int& n, int spare) {
+            for (long j = from; j < j1; ++j) {
               double dx = xi - x[j], dy = yi - y[j];
               mi.wrap_near(dx, dy);
               const double dz = zi - z[j];
               const double rc = ri + r[j] + skin_;
-              wb[std::min(wcnt, wlast)] = static_cast<int>(j);
-              wcnt += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
+              buf[std::min(n, spare)] = static_cast<int>(j);
+              n += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
             }
-          } else {
-            for (long j = std::max<long>(i + 1, cell_start_[row + f_lo]); j < j1; ++j) {
-              double dx = xi - x[j], dy = yi - y[j];
-              mi.wrap_near(dx, dy);
-              const double dz = zi - z[j];
-              const double rc = ri + r[j] + skin_;
-              nb[std::min(cnt, last)] = static_cast<int>(j);  // branch-free append (rows_walled)
-              cnt += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
-            }
-          }
+          };
+          if (across)
+            scan(j0, wb, wcnt, wlast);
+          else
+            scan(std::max<long>(i + 1, j0), nb, cnt, last);
         }
       }
       count_[i] = cnt;
