@@ -28,8 +28,14 @@ void remove_periodic_drift(Packing& p) {
 }
 
 // The cuboid scene (--box): lengths of opt.box's shape scaled to volume L³ (exactly ν for the
-// sampled radii), an nx x ny x nz lattice with nx ny nz >= N cells of near-equal sides, then the
-// same velocity stream as the cube.
+// sampled radii), an nx x ny x nz lattice with S = nx ny nz >= N cells of near-equal sides, then
+// the same velocity stream as the cube. The N occupied sites are a uniform random choice of N of
+// the S (selection sampling, Knuth's Algorithm S, on stream 2), taken in site order. Why: filled
+// in site order, the S − N vacancies all sat in the top layer's last rows, and the growth turned
+// that into a lateral density gradient that outlived the relaxation (a 120 × 120 × 12 slab's walls:
+// mean force 7 % above the mean at low y and 7 % below it at high y, on both walls), which a
+// sensor-design answer then read as correlation; evenly spaced vacancies (site ⌊i S/N⌋) could
+// line up in columns when S/(S − N) is near a divisor of nx.
 Packing in_cuboid(const RunPlan& plan, Packing p, double L) {
   const DemOptions& opt = plan.opt;
   const long N = opt.particles;
@@ -52,8 +58,14 @@ Packing in_cuboid(const RunPlan& plan, Packing p, double L) {
   const double v0 = opt.initial_speed * opt.r_max / plan.timestep.contact_time;
   Rng vel_rng = make_stream(opt.seed, 1);
   boost::random::uniform_real_distribution<double> uv(-v0, v0);
+  const long sites = nc[0] * nc[1] * nc[2];
+  Rng site_rng = make_stream(opt.seed, 2);
+  long site = -1;
   for (long i = 0; i < N; ++i) {
-    const long ix = i % nc[0], iy = (i / nc[0]) % nc[1], iz = i / (nc[0] * nc[1]);
+    // Next site, kept with probability (spheres left) / (sites left): exactly N sites in all.
+    do ++site;
+    while (!(uniform01(site_rng) * static_cast<double>(sites - site) < static_cast<double>(N - i)));
+    const long ix = site % nc[0], iy = (site / nc[0]) % nc[1], iz = site / (nc[0] * nc[1]);
     p.positions.col(i) << (static_cast<double>(ix) + 0.5) * len[0] / static_cast<double>(nc[0]),
         (static_cast<double>(iy) + 0.5) * len[1] / static_cast<double>(nc[1]),
         (static_cast<double>(iz) + 0.5) * len[2] / static_cast<double>(nc[2]);

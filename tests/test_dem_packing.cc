@@ -2,6 +2,7 @@
 // opposite walls balance, outputs are reproducible, bad parameters are refused up front.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "dem/lammps_import.h"
@@ -236,4 +237,37 @@ TEST_CASE("An unstable timestep that is forced through stops with a numerical er
   CHECK_THROWS_AS(make_packing(o), NumericalError);
   CHECK(std::filesystem::exists(o.failure_dump));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("A cuboid's start has its lattice vacancies at random: every lattice plane holds its share", "[unit]") {
+  // 120 x 120 x 12 r_max at ν = 0.68 (the main job's slab): N = 59 844 spheres on S lattice sites.
+  // Filled in site order, the S - N vacancies all fell in the top layer's last rows, and the
+  // relaxed slab kept a lateral density gradient (dem/initial_state.cc). Now the N sites are a
+  // uniform random choice, so a plane of m sites holds a hypergeometric count: mean m N/S, variance
+  // m (N/S)(1 - N/S)(S - m)/(S - 1). Tolerance 5 standard deviations per plane: a false failure
+  // has probability 5.7e-7 per plane, about 2e-4 over the ~260 planes (fixed seed, so it either
+  // always passes or never). In-order filling misses by ~20 standard deviations on the top z plane
+  // and on every y plane past the 72nd.
+  DemOptions o;
+  o.box = {120, 120, 12};
+  o.periodic_xy = true;
+  o.particles = 0;
+  o.volume_fraction = 0.68;
+  o.seed = 1;
+  const Packing p = initial_packing(o);
+  const long n = p.size();
+  std::map<double, long> planes[3];
+  for (long i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) ++planes[a][p.positions(a, i)];
+  const double sites = static_cast<double>(planes[0].size() * planes[1].size() * planes[2].size());
+  REQUIRE(sites - n > n / 100.0);  // enough vacancies for a gradient to show
+  const double q = n / sites;
+  for (int a = 0; a < 3; ++a) {
+    const double m = sites / static_cast<double>(planes[a].size());
+    const double sd = std::sqrt(m * q * (1 - q) * (sites - m) / (sites - 1));
+    for (const auto& [level, count] : planes[a]) {
+      CAPTURE(a, level, count, m * q, sd);
+      CHECK(std::abs(static_cast<double>(count) - m * q) <= 5 * sd);
+    }
+  }
 }
