@@ -1,7 +1,9 @@
 // The seeded start of a packing (declared in dem/make_packing.h): radii uniform in
-// [r_min, r_max] (stream 0), a cubic lattice, velocity components uniform in ±v0 (stream 1).
+// [r_min, r_max] (stream 0), a lattice with its vacancies at random (stream 2), velocity components
+// uniform in ±v0 (stream 1).
 #include <boost/random/uniform_real_distribution.hpp>
 #include <cmath>
+#include <cstdint>
 
 #include "dem/make_packing.h"
 #include "src/rng.h"
@@ -27,15 +29,29 @@ void remove_periodic_drift(Packing& p) {
   p.velocities.row(1).array() -= py / m;
 }
 
+// The occupied sites of a lattice of S >= N sites: a uniform random choice of N of them
+// (selection sampling, Knuth's Algorithm S, on stream 2), visited in site order, so particle i
+// sits at the i-th chosen site. Why: filled in site order, the S − N vacancies all sat in the top
+// layer (its last rows), and the growth turned that into a density gradient that outlived the
+// relaxation (a 120 × 120 × 12 slab's walls: mean force in sixths along y from 1.03 down to 0.93
+// of the mean, on both walls), which the cell analysis then read as correlation; evenly spaced
+// vacancies (site ⌊i S/N⌋) could line up in columns when S/(S − N) is near a divisor of a side.
+// At S = N (the 20³ = 8000 cube) every site is taken, as before.
+template <class Place>
+void for_each_occupied_site(long sites, long n, std::uint64_t seed, Place&& place) {
+  Rng site_rng = make_stream(seed, 2);
+  long site = -1;
+  for (long i = 0; i < n; ++i) {
+    // Next site, kept with probability (spheres left) / (sites left): exactly n sites in all.
+    do ++site;
+    while (!(uniform01(site_rng) * static_cast<double>(sites - site) < static_cast<double>(n - i)));
+    place(i, site);
+  }
+}
+
 // The cuboid scene (--box): lengths of opt.box's shape scaled to volume L³ (exactly ν for the
-// sampled radii), an nx x ny x nz lattice with S = nx ny nz >= N cells of near-equal sides, then
-// the same velocity stream as the cube. The N occupied sites are a uniform random choice of N of
-// the S (selection sampling, Knuth's Algorithm S, on stream 2), taken in site order. Why: filled
-// in site order, the S − N vacancies all sat in the top layer's last rows, and the growth turned
-// that into a lateral density gradient that outlived the relaxation (a 120 × 120 × 12 slab's walls:
-// mean force 7 % above the mean at low y and 7 % below it at high y, on both walls), which a
-// sensor-design answer then read as correlation; evenly spaced vacancies (site ⌊i S/N⌋) could
-// line up in columns when S/(S − N) is near a divisor of nx.
+// sampled radii), an nx x ny x nz lattice with nx ny nz >= N cells of near-equal sides, its sites
+// chosen as above, then the same velocity stream as the cube.
 Packing in_cuboid(const RunPlan& plan, Packing p, double L) {
   const DemOptions& opt = plan.opt;
   const long N = opt.particles;
@@ -58,20 +74,14 @@ Packing in_cuboid(const RunPlan& plan, Packing p, double L) {
   const double v0 = opt.initial_speed * opt.r_max / plan.timestep.contact_time;
   Rng vel_rng = make_stream(opt.seed, 1);
   boost::random::uniform_real_distribution<double> uv(-v0, v0);
-  const long sites = nc[0] * nc[1] * nc[2];
-  Rng site_rng = make_stream(opt.seed, 2);
-  long site = -1;
-  for (long i = 0; i < N; ++i) {
-    // Next site, kept with probability (spheres left) / (sites left): exactly N sites in all.
-    do ++site;
-    while (!(uniform01(site_rng) * static_cast<double>(sites - site) < static_cast<double>(N - i)));
+  for_each_occupied_site(nc[0] * nc[1] * nc[2], N, opt.seed, [&](long i, long site) {
     const long ix = site % nc[0], iy = (site / nc[0]) % nc[1], iz = site / (nc[0] * nc[1]);
     p.positions.col(i) << (static_cast<double>(ix) + 0.5) * len[0] / static_cast<double>(nc[0]),
         (static_cast<double>(iy) + 0.5) * len[1] / static_cast<double>(nc[1]),
         (static_cast<double>(iz) + 0.5) * len[2] / static_cast<double>(nc[2]);
     const double a0v = uv(vel_rng), a1 = uv(vel_rng), a2 = uv(vel_rng);
     p.velocities.col(i) << a0v, a1, a2;
-  }
+  });
   return p;
 }
 
@@ -114,13 +124,13 @@ Packing initial_packing(const RunPlan& plan) {
   const double v0 = opt.initial_speed * opt.r_max / plan.timestep.contact_time;
   Rng vel_rng = make_stream(opt.seed, 1);
   boost::random::uniform_real_distribution<double> uv(-v0, v0);
-  for (long i = 0; i < N; ++i) {
-    const long ix = i % side, iy = (i / side) % side, iz = i / (side * side);
+  for_each_occupied_site(side * side * side, N, opt.seed, [&](long i, long site) {
+    const long ix = site % side, iy = (site / side) % side, iz = site / (side * side);
     p.positions.col(i) << (static_cast<double>(ix) + 0.5) * a, (static_cast<double>(iy) + 0.5) * a,
         (static_cast<double>(iz) + 0.5) * a;
     const double a0 = uv(vel_rng), a1 = uv(vel_rng), a2 = uv(vel_rng);
     p.velocities.col(i) << a0, a1, a2;
-  }
+  });
   if (p.box.periodic_xy && opt.relax == "md") remove_periodic_drift(p);
   return p;
 }

@@ -239,19 +239,26 @@ TEST_CASE("An unstable timestep that is forced through stops with a numerical er
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("A cuboid's start has its lattice vacancies at random: every lattice plane holds its share", "[unit]") {
-  // 120 x 120 x 12 r_max at ν = 0.68 (the main job's slab): N = 59 844 spheres on S lattice sites.
+TEST_CASE("A start has its lattice vacancies at random: every lattice plane holds its share", "[unit]") {
+  // 120 x 120 x 12 r_max at ν = 0.68 (the main job's slab): N = 59 844 spheres on S lattice sites;
+  // and the cube of N = 20 000 on 28³ = 21 952 sites.
   // Filled in site order, the S - N vacancies all fell in the top layer's last rows, and the
   // relaxed slab kept a lateral density gradient (dem/initial_state.cc). Now the N sites are a
   // uniform random choice, so a plane of m sites holds a hypergeometric count: mean m N/S, variance
   // m (N/S)(1 - N/S)(S - m)/(S - 1). Tolerance 5 standard deviations per plane: a false failure
-  // has probability 5.7e-7 per plane, about 2e-4 over the ~260 planes (fixed seed, so it either
+  // has probability 5.7e-7 per plane, about 2e-4 over the ~340 planes (fixed seed, so it either
   // always passes or never). In-order filling misses by ~20 standard deviations on the top z plane
   // and on every y plane past the 72nd.
+  const bool slab = GENERATE(true, false);
+  CAPTURE(slab);
   DemOptions o;
-  o.box = {120, 120, 12};
-  o.periodic_xy = true;
-  o.particles = 0;
+  if (slab) {
+    o.box = {120, 120, 12};
+    o.periodic_xy = true;
+    o.particles = 0;
+  } else {
+    o.particles = 20000;
+  }
   o.volume_fraction = 0.68;
   o.seed = 1;
   const Packing p = initial_packing(o);
