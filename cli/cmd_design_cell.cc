@@ -29,7 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kPeriodicDefaultRMax = 25;
+constexpr double kPeriodicDefaultRMax = 35;
 
 struct DesignArgs {
   std::vector<std::string> files;
@@ -84,11 +84,13 @@ void run(const DesignArgs& a) {
   if (!a.from.empty()) files = dem::packing_wall_files(a.from);
   for (const auto& f : files) set.check_input(f);
   const auto walls = a.model.empty() ? read_field_csvs(files) : model_fields(a);
-  // Periodic walls without --r-max: R*_max = 25, or half the shorter period if less. A periodic
-  // wall loses no centre to a large R_max, and the direct answer exists only inside the grid:
-  // measured on the main job's 100 x 100 slab, ±5 %/95 % needs R* = 19.25 (the cube's power law
-  // said 12); 25 leaves room for the interval's realisations, at a cost still linear in the
-  // contacts (a cell at R* = 25 holds ~850 contacts).
+  // Periodic walls without --r-max: R*_max = 35, or half the shorter period if less. A periodic
+  // wall loses no centre to a large R_max, and the direct answer exists only inside the grid,
+  // for the interval's realisations too: measured on the main job's 100 x 100 slab (seed 1,
+  // b673fcc), ±5 %/95 % needs R* = 13.5 (the cube's power law said 12.1), and with R*_max = 25
+  // enough realisations had not reached the confidence to drop the interval's lower end to 0
+  // ([0, 16.2]; [10.6, 16.2] at 35). The cost stays linear in the contacts (a cell at R* = 35
+  // holds ~1600): 17 s against 15 s on a 100 x 100 slab.
   const bool all_periodic = !walls.empty() && std::all_of(walls.begin(), walls.end(),
                                                           [](const WallForceField& w) { return w.wall.periodic; });
   if (!a.r_max_given && all_periodic) {

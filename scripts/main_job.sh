@@ -5,13 +5,14 @@
 # DEM walls (H2: force PDF fit, pressure PDFs, σ_P(R), n(δ), C(r)), and answer the sensor-design question:
 # on the cube by extrapolation, and directly (measured coverage) on a periodic slab.
 # Why the slab is 100 x 100 x 12 r_max (N = 41 559 at ν = 0.68, 2 x ~4300 wall contacts): a periodic
-# wall has no edges, so every contact is a centre and R*_max reaches half the period. A direct answer
-# needs the grid to reach the cell with room for the interval's realisations, and the cell should
-# cover less than the 10 % of a wall that design-cell flags. Measured (seed 1): on a 70 x 70 slab
-# (N = 20 364) ±5 %/95 % came out at R* = 14.5 with the interval [0, inf], 13 % of a wall; on this
-# 100 x 100 slab at R* = 19.25 [0, 22.7], 12 % of a wall (still flagged: about 120 x 120 would clear
-# it), and ±10 %/90 % at R* = 7.25 [6.34, 8.01], 1.7 %. The slab's DEM took 685 s (115 CPU-s) under a
-# load of 18 on this 2-core machine; it is cached after the first run.
+# wall has no edges, so every contact is a centre and R*_max reaches half the period (50). A direct
+# answer needs the grid to reach the cell with room for the interval's realisations (--r-max 35
+# here: at 25, some realisations of the ±5 %/95 % answer had not reached the confidence and its
+# interval's lower end fell to 0), and the cell, up to its interval's upper end, should cover less
+# than the 10 % of a wall that design-cell flags. Measured (seed 1, commit b673fcc): ±5 %/95 % at
+# R* = 13.5, whose upper end 16.2 covers 8.3 % of a wall. (Before b673fcc the start left a lateral
+# density gradient in slabs, which inflated that answer to R* = 19.25, 12 % of a wall.) The slab's
+# DEM takes about 47 s on this 2-core machine; it is cached after the first run.
 # Outputs under out/main/ (OUT=... to change); out/main/index.md lists them. Packings are cached in
 # $OUT/packings/<tag> (the tag names N, ν, law, relaxation, seed, box and periodicity).
 set -euo pipefail
@@ -53,7 +54,7 @@ $B/granforce analyze "$SLAB"/wall-z0.csv "$SLAB"/wall-z1.csv --r-min 1 --r-max 2
   --cells paper --seed "$SEED" --corr-max 20 --null shuffle --out "$OUT/slab/analysis-paper" > "$OUT/slab-analysis.txt"
 for q in "0.05 0.95 5pct-95" "0.10 0.90 10pct-90"; do
   set -- $q
-  $B/granforce design-cell --from "$SLAB" --tolerance "$1" --confidence "$2" --r-max 25 --seed "$SEED" \
+  $B/granforce design-cell --from "$SLAB" --tolerance "$1" --confidence "$2" --r-max 35 --seed "$SEED" \
     --out "$OUT/slab/design-$3" > "$OUT/slab-design-$3.txt"
 done
 cat > "$OUT/index.md" <<MD
