@@ -29,8 +29,10 @@ print("packing: N = %d, nu = %.4f, z = %.3f" % (results["particles"], results["v
 walls = list(packing["walls"].values())
 print("walls:", ", ".join("%s %d contacts" % (name, len(f)) for name, f in packing["walls"].items()))
 
-# R*_max must leave cell centres on each wall: the walls of a small packing are small.
-r_max = min(6.0, 0.45 * min(min(f.lx, f.ly) for f in walls) / walls[0].r_max)
+# R*_max must leave cell centres on each wall (contacts at least R_max from every edge), and the
+# walls of a small packing are small: stay below each wall's deepest contact.
+deepest = min(np.minimum.reduce([f.x, f.lx - f.x, f.y, f.ly - f.y]).max() for f in walls)
+r_max = min(6.0, 0.95 * deepest / walls[0].r_max)
 res = gf.analyze(walls, r_min=1, r_max=r_max, r_step=0.25, alpha=0, cells="paper", seed=args.seed)
 s = res["n_delta_exponent"]
 t = res["sigma_r_exponent"]
