@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dem/contact_law_table.h"
@@ -29,6 +30,7 @@
 #include "dem/integrators.h"
 #include "dem/make_packing.h"
 #include "src/rng.h"
+#include "src/text.h"
 
 using namespace granforce;
 using namespace granforce::dem;
@@ -104,9 +106,17 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--seed") && a + 1 < argc)
       seed = std::strtoull(argv[++a], nullptr, 10);
     else if (!std::strcmp(argv[a], "--slab") && a + 1 < argc) {
-      char tail = 0;
-      if (std::sscanf(argv[++a], "%lf,%lf,%lf%c", &slab[0], &slab[1], &slab[2], &tail) != 3 || !(slab[0] > 0) ||
-          !(slab[1] > 0) || !(slab[2] > 0)) {
+      // Three positive numbers by src/text.h's strict parse.
+      std::string_view rest(argv[++a]);
+      bool ok = true;
+      for (int k = 0; k < 3 && ok; ++k) {
+        const std::size_t comma = k < 2 ? rest.find(',') : std::string_view::npos;
+        const auto v = parse_finite(rest.substr(0, comma));
+        ok = v && *v > 0 && (k == 2 || comma != std::string_view::npos);
+        if (ok) slab[k] = *v;
+        rest = ok && k < 2 ? rest.substr(comma + 1) : std::string_view();
+      }
+      if (!ok) {
         std::fprintf(stderr, "bench_dem_scaling: --slab: expected LX,LY,LZ (three positive numbers), got '%s'\n",
                      argv[a]);
         return 2;

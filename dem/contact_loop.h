@@ -88,16 +88,11 @@ class ContactLoop {
     if constexpr (H > 0) {
       old_hist_.clear();
       if (!list.empty())
-        for (int i = 0; i < s.size(); ++i) {
-          for (long k = list.row_begin(i); k < list.row_end(i); ++k) {
-            const double h = hist_[static_cast<std::size_t>(k) * H];
-            if (h > 0) old_hist_[pair_key(s.id[i], s.id[list.neighbour(k)])] = h;
-          }
-          for (long k = list.wrap_begin(i); k < list.wrap_end(i); ++k) {  // both sides hold the same value
-            const double h = wrap_hist_[static_cast<std::size_t>(k) * H];
-            if (h > 0) old_hist_[pair_key(s.id[i], s.id[list.wrap_neighbour(k)])] = h;
-          }
-        }
+        for_each_entry(list, s.size(), [&](int i, int j, long k, bool wrap) {
+          // A wrap pair is in both rows, with the same value.
+          const double h = (wrap ? wrap_hist_ : hist_)[static_cast<std::size_t>(k) * H];
+          if (h > 0) old_hist_[pair_key(s.id[i], s.id[j])] = h;
+        });
       const int n = s.size();
       std::vector<double> tmp(wall_hist_.size());
       for (int q = 0; q < n; ++q)
@@ -116,16 +111,10 @@ class ContactLoop {
       hist_.assign(list.entries() * H, 0.0);
       wrap_hist_.assign(list.wrap_entries() * H, 0.0);
       if (!old_hist_.empty())
-        for (int i = 0; i < s.size(); ++i) {
-          for (long k = list.row_begin(i); k < list.row_end(i); ++k) {
-            auto it = old_hist_.find(pair_key(s.id[i], s.id[list.neighbour(k)]));
-            if (it != old_hist_.end()) hist_[static_cast<std::size_t>(k) * H] = it->second;
-          }
-          for (long k = list.wrap_begin(i); k < list.wrap_end(i); ++k) {
-            auto it = old_hist_.find(pair_key(s.id[i], s.id[list.wrap_neighbour(k)]));
-            if (it != old_hist_.end()) wrap_hist_[static_cast<std::size_t>(k) * H] = it->second;
-          }
-        }
+        for_each_entry(list, s.size(), [&](int i, int j, long k, bool wrap) {
+          auto it = old_hist_.find(pair_key(s.id[i], s.id[j]));
+          if (it != old_hist_.end()) (wrap ? wrap_hist_ : hist_)[static_cast<std::size_t>(k) * H] = it->second;
+        });
       old_hist_.clear();
     }
   }
@@ -283,27 +272,15 @@ class ContactLoop {
   template <class Visit>
   void for_each_contact(const ParticleState& s, const NeighbourList& list, const Box& box, Visit&& visit) const {
     const MinimumImage mi(box);
-    for (int i = 0; i < s.size(); ++i)
-      for (long k = list.row_begin(i); k < list.row_end(i); ++k) {
-        const int j = list.neighbour(k);
-        const PairGap g = pair_gap(s, mi, i, j);
-        if (!g.touching()) continue;
-        double h[H > 0 ? H : 1] = {};
-        if constexpr (H > 0) std::copy_n(&hist_[static_cast<std::size_t>(k) * H], H, h);
-        const double d = std::sqrt(g.d2);
-        visit(i, j, d, g.rs - d, Law::force(params_, g.rs - d, 0.0, h));  // elastic part (static state)
-      }
-    for (int i = 0; i < s.size(); ++i)  // wrap pairs once, from the lower slot
-      for (long k = list.wrap_begin(i); k < list.wrap_end(i); ++k) {
-        const int j = list.wrap_neighbour(k);
-        if (j < i) continue;
-        const PairGap g = pair_gap(s, mi, i, j);
-        if (!g.touching()) continue;
-        double h[H > 0 ? H : 1] = {};
-        if constexpr (H > 0) std::copy_n(&wrap_hist_[static_cast<std::size_t>(k) * H], H, h);
-        const double d = std::sqrt(g.d2);
-        visit(i, j, d, g.rs - d, Law::force(params_, g.rs - d, 0.0, h));
-      }
+    for_each_entry(list, s.size(), [&](int i, int j, long k, bool wrap) {
+      if (wrap && j < i) return;  // a wrap pair is in both rows: once, from the lower slot
+      const PairGap g = pair_gap(s, mi, i, j);
+      if (!g.touching()) return;
+      double h[H > 0 ? H : 1] = {};
+      if constexpr (H > 0) std::copy_n(&(wrap ? wrap_hist_ : hist_)[static_cast<std::size_t>(k) * H], H, h);
+      const double d = std::sqrt(g.d2);
+      visit(i, j, d, g.rs - d, Law::force(params_, g.rs - d, 0.0, h));  // elastic part (static state)
+    });
   }
 
   // Each particle-wall contact: visit(slot, wall index, overlap, elastic force).
@@ -324,6 +301,16 @@ class ContactLoop {
 
  private:
   static constexpr std::size_t kScalars = 16;  // 8 used: energy, max overlap, six wall forces
+
+  // Every entry of the half list, then of the wrap list: visit(slot i, slot j, entry k, wrap?).
+  // The order is the lists' own, so a visitor's sums are as fixed as the lists.
+  template <class Visit>
+  static void for_each_entry(const NeighbourList& list, int n, Visit&& visit) {
+    for (int i = 0; i < n; ++i)
+      for (long k = list.row_begin(i); k < list.row_end(i); ++k) visit(i, list.neighbour(k), k, false);
+    for (int i = 0; i < n; ++i)
+      for (long k = list.wrap_begin(i); k < list.wrap_end(i); ++k) visit(i, list.wrap_neighbour(k), k, true);
+  }
 
   static std::uint64_t pair_key(long a, long b) {
     if (a > b) std::swap(a, b);
