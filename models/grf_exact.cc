@@ -9,7 +9,8 @@
 
 namespace granforce {
 
-ExactGrf::ExactGrf(const Eigen::Matrix2Xd& points, const IsotropicCovariance& cov) : points_(points), cov_(&cov) {
+ExactGrf::ExactGrf(const Eigen::Matrix2Xd& points, const IsotropicCovariance& cov, const WallGeometry& wall)
+    : points_(points), wall_(wall), cov_(&cov) {
   const Eigen::Index n = points.cols();
   if (n == 0) throw InputError("GRF: no points");
   const double c0 = cov(0.0);
@@ -21,7 +22,7 @@ ExactGrf::ExactGrf(const Eigen::Matrix2Xd& points, const IsotropicCovariance& co
 #pragma omp parallel for schedule(dynamic, 16)
     for (Eigen::Index j = 0; j < n; ++j) {
       chol_(j, j) = c0 * (1.0 + eps);
-      for (Eigen::Index i = j + 1; i < n; ++i) chol_(i, j) = cov((points.col(i) - points.col(j)).norm());
+      for (Eigen::Index i = j + 1; i < n; ++i) chol_(i, j) = cov(wall_.separation(points.col(j), points.col(i)).norm());
     }
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(chol_);
     if (llt.info() == Eigen::Success && chol_.diagonal().allFinite()) {
@@ -53,7 +54,7 @@ double ExactGrf::reconstruction_error(int pairs) const {
     const Eigen::Index i = pick(rng), j = (p % 8 == 0) ? i : pick(rng);
     const Eigen::Index m = std::min(i, j) + 1;
     const double llt = chol_.row(i).head(m).dot(chol_.row(j).head(m));
-    worst = std::max(worst, std::abs(llt - (*cov_)((points_.col(i) - points_.col(j)).norm())));
+    worst = std::max(worst, std::abs(llt - (*cov_)(wall_.separation(points_.col(j), points_.col(i)).norm())));
   }
   return worst;
 }

@@ -13,6 +13,14 @@
 #include "src/errors.h"
 
 namespace granforce {
+
+// Cell of p and its bilinear weights for nodes (i,j), (i+1,j), (i,j+1), (i+1,j+1).
+struct Stencil {
+  int i, j;
+  double w[4];
+  int di[4] = {0, 1, 0, 1}, dj[4] = {0, 0, 1, 1};
+};
+
 namespace {
 
 // Smallest n' >= n of the form 2^a 3^b 5^c 7^d (FFTW is fastest there).
@@ -52,12 +60,20 @@ void destroy(fftw_plan plan) {
   fftw_destroy_plan(plan);
 }
 
-// Cell of p and its bilinear weights for nodes (i,j), (i+1,j), (i,j+1), (i+1,j+1).
-struct Stencil {
-  int i, j;
-  double w[4];
-  int di[4] = {0, 1, 0, 1}, dj[4] = {0, 0, 1, 1};
-};
+// On a periodic torus of nx × ny nodes (spacings hx, hy): the cell of the wrapped point; node
+// i + 1 of the last cell is node 0 (node() wraps it).
+Stencil periodic_stencil(double x, double y, double hx, double hy, int nx, int ny) {
+  Stencil s{};
+  const double u = x / hx - nx * std::floor(x / hx / nx), v = y / hy - ny * std::floor(y / hy / ny);
+  s.i = std::clamp(static_cast<int>(std::floor(u)), 0, nx - 1);
+  s.j = std::clamp(static_cast<int>(std::floor(v)), 0, ny - 1);
+  const double tx = std::clamp(u - s.i, 0.0, 1.0), ty = std::clamp(v - s.j, 0.0, 1.0);
+  s.w[0] = (1 - tx) * (1 - ty);
+  s.w[1] = tx * (1 - ty);
+  s.w[2] = (1 - tx) * ty;
+  s.w[3] = tx * ty;
+  return s;
+}
 
 Stencil stencil(double x, double y, double h, int nx, int ny) {
   Stencil s{};
@@ -75,9 +91,10 @@ Stencil stencil(double x, double y, double h, int nx, int ny) {
 
 FftGrf::FftGrf(const WallGeometry& wall, const Eigen::Matrix2Xd& points, const IsotropicCovariance& cov,
                const FftGrfOptions& opt)
-    : cov_(&cov), points_(points) {
+    : cov_(&cov), points_(points), periodic_(wall.periodic), wall_(wall) {
   const double res = cov.resolution_length();
   h_ = opt.spacing > 0 ? opt.spacing : res / 8.0;
+  hy_ = h_;
   if (!std::isfinite(h_) || h_ > res / 2.0) {
     std::ostringstream s;
     s << "--grid-spacing: h = " << h_ << " is too coarse for covariance " << cov.name() << " (needs h <= " << res / 2.0
@@ -85,13 +102,20 @@ FftGrf::FftGrf(const WallGeometry& wall, const Eigen::Matrix2Xd& points, const I
     throw InputError(s.str());
   }
   if (!(wall.lx > 0 && wall.ly > 0)) throw InputError("FFT GRF: wall needs lx, ly > 0");
-  nx_ = static_cast<int>(std::ceil(wall.lx / h_)) + 1;
-  ny_ = static_cast<int>(std::ceil(wall.ly / h_)) + 1;
-  const long pad = static_cast<long>(std::ceil(cov.range() / h_)) + 1;
-  const long min_x = opt.exact_embedding ? std::max(2L * (nx_ - 1), nx_ - 1 + pad) : nx_ - 1 + pad;
-  const long min_y = opt.exact_embedding ? std::max(2L * (ny_ - 1), ny_ - 1 + pad) : ny_ - 1 + pad;
-  mx_ = good_fft_size(min_x);
-  my_ = good_fft_size(min_y);
+  if (periodic_) {  // the torus is the period: node counts first, then the spacings that tile it
+    mx_ = nx_ = good_fft_size(static_cast<long>(std::ceil(wall.lx / h_)));
+    my_ = ny_ = good_fft_size(static_cast<long>(std::ceil(wall.ly / h_)));
+    h_ = wall.lx / mx_;
+    hy_ = wall.ly / my_;
+  } else {
+    nx_ = static_cast<int>(std::ceil(wall.lx / h_)) + 1;
+    ny_ = static_cast<int>(std::ceil(wall.ly / h_)) + 1;
+    const long pad = static_cast<long>(std::ceil(cov.range() / h_)) + 1;
+    const long min_x = opt.exact_embedding ? std::max(2L * (nx_ - 1), nx_ - 1 + pad) : nx_ - 1 + pad;
+    const long min_y = opt.exact_embedding ? std::max(2L * (ny_ - 1), ny_ - 1 + pad) : ny_ - 1 + pad;
+    mx_ = good_fft_size(min_x);
+    my_ = good_fft_size(min_y);
+  }
 
   const double c0 = cov(0.0);
   for (int attempt = 0;; ++attempt) {
@@ -107,7 +131,9 @@ FftGrf::FftGrf(const WallGeometry& wall, const Eigen::Matrix2Xd& points, const I
     std::vector<double> base(static_cast<size_t>(m));
     for (int i = 0; i <= mx_ / 2; ++i)  // one quadrant, mirrored
       for (int j = 0; j <= my_ / 2; ++j) {
-        const double v = (i == 0 && j == 0) ? cov(0.0) - cov.nugget() : cov(h_ * std::hypot(double(i), double(j)));
+        const double v = (i == 0 && j == 0) ? cov(0.0) - cov.nugget()
+                         : periodic_        ? cov(std::hypot(h_ * i, hy_ * j))
+                                            : cov(h_ * std::hypot(double(i), double(j)));
         for (int a : {i, (mx_ - i) % mx_})
           for (int b : {j, (my_ - j) % my_}) base[static_cast<size_t>(a) * my_ + b] = v;
       }
@@ -132,6 +158,13 @@ FftGrf::FftGrf(const WallGeometry& wall, const Eigen::Matrix2Xd& points, const I
     negative_fraction_ = neg / pos;
     clip_bound_ = neg / static_cast<double>(m);
     if (negative_fraction_ <= opt.max_negative_fraction) break;
+    if (periodic_) {
+      std::ostringstream s;
+      s << "covariance " << cov.name() << " is not positive definite on the wall's period " << wall.lx << " x "
+        << wall.ly << " (torus " << mx_ << " x " << my_ << "): negative eigenvalue mass " << negative_fraction_
+        << " of the positive, limit " << opt.max_negative_fraction;
+      throw NumericalError(s.str());
+    }
     if (attempt < opt.max_doublings) {
       mx_ = good_fft_size(2L * mx_);
       my_ = good_fft_size(2L * my_);
@@ -149,27 +182,49 @@ FftGrf::FftGrf(const WallGeometry& wall, const Eigen::Matrix2Xd& points, const I
   nugget_sd_.resize(n);
   // Var_interp = Σ_ab w_a w_b C(|g_a - g_b|): node pairs are equal, edge or diagonal neighbours.
   const double c1 = cov(h_), c2 = cov(std::sqrt(2.0) * h_);
+  const double cx = cov(h_), cy = cov(hy_), cd = cov(std::hypot(h_, hy_));
   for (Eigen::Index p = 0; p < n; ++p) {
-    const Stencil s = stencil(points(0, p), points(1, p), h_, nx_, ny_);
+    const Stencil s = cell(points(0, p), points(1, p));
     const double* w = s.w;
-    const double var = (c0 - cov.nugget()) * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + w[3] * w[3]) +
-                       2 * c1 * (w[0] * w[1] + w[0] * w[2] + w[1] * w[3] + w[2] * w[3]) +
-                       2 * c2 * (w[0] * w[3] + w[1] * w[2]);
+    const double var = periodic_ ? (c0 - cov.nugget()) * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + w[3] * w[3]) +
+                                       2 * cx * (w[0] * w[1] + w[2] * w[3]) + 2 * cy * (w[0] * w[2] + w[1] * w[3]) +
+                                       2 * cd * (w[0] * w[3] + w[1] * w[2])
+                                 : (c0 - cov.nugget()) * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + w[3] * w[3]) +
+                                       2 * c1 * (w[0] * w[1] + w[0] * w[2] + w[1] * w[3] + w[2] * w[3]) +
+                                       2 * c2 * (w[0] * w[3] + w[1] * w[2]);
     nugget_sd_[p] = std::sqrt(std::max(0.0, c0 - var));
   }
-  const bool wraps = mx_ < 2L * (nx_ - 1) || my_ < 2L * (ny_ - 1);
+  const bool wraps = !periodic_ && (mx_ < 2L * (nx_ - 1) || my_ < 2L * (ny_ - 1));
   wrap_bound_ = wraps ? 1e-3 * c0 : 0.0;
   stated_error_ = probe_error() + clip_bound_ + wrap_bound_;
 }
 
+Stencil FftGrf::cell(double x, double y) const {
+  return periodic_ ? periodic_stencil(x, y, h_, hy_, nx_, ny_) : stencil(x, y, h_, nx_, ny_);
+}
+
+size_t FftGrf::node(const Stencil& s, int a) const {
+  int i = s.i + s.di[a], j = s.j + s.dj[a];
+  if (periodic_) {
+    if (i == nx_) i = 0;
+    if (j == ny_) j = 0;
+  }
+  return static_cast<size_t>(i) * ny_ + j;
+}
+
 double FftGrf::interpolated_covariance(const Eigen::Vector2d& p, const Eigen::Vector2d& q) const {
   if (p == q) return (*cov_)(0.0);  // the nugget makes the variance exact
-  const Stencil sp = stencil(p.x(), p.y(), h_, nx_, ny_), sq = stencil(q.x(), q.y(), h_, nx_, ny_);
+  const Stencil sp = cell(p.x(), p.y()), sq = cell(q.x(), q.y());
   double c = 0;
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b) {
-      const double dx = (sp.i + sp.di[a]) - (sq.i + sq.di[b]), dy = (sp.j + sp.dj[a]) - (sq.j + sq.dj[b]);
-      c += sp.w[a] * sq.w[b] * (dx == 0 && dy == 0 ? (*cov_)(0.0) - cov_->nugget() : (*cov_)(h_ * std::hypot(dx, dy)));
+      double dx = (sp.i + sp.di[a]) - (sq.i + sq.di[b]), dy = (sp.j + sp.dj[a]) - (sq.j + sq.dj[b]);
+      if (periodic_) {  // node lags minimum-image on the torus
+        dx -= mx_ * std::round(dx / mx_);
+        dy -= my_ * std::round(dy / my_);
+      }
+      const double lag = periodic_ ? std::hypot(h_ * dx, hy_ * dy) : h_ * std::hypot(dx, dy);
+      c += sp.w[a] * sq.w[b] * (dx == 0 && dy == 0 ? (*cov_)(0.0) - cov_->nugget() : (*cov_)(lag));
     }
   return c;
 }
@@ -178,15 +233,20 @@ double FftGrf::probe_error() const {
   Rng rng = make_stream(0xfa57, 2);
   const double ell = cov_->resolution_length();
   const double lags[] = {0.25 * h_, 0.5 * h_, h_, 2 * h_, 3 * h_, 0.5 * ell, ell, 2 * ell, 3 * ell};
-  const double ex = h_ * (nx_ - 1), ey = h_ * (ny_ - 1);
+  const double ex = periodic_ ? wall_.lx : h_ * (nx_ - 1), ey = periodic_ ? wall_.ly : h_ * (ny_ - 1);
   double worst = 0;
   for (double lag : lags)
     for (int k = 0; k < 32; ++k) {
       const double angle = 2 * std::numbers::pi * uniform01(rng);
       const Eigen::Vector2d d(lag * std::cos(angle), lag * std::sin(angle));
-      // Base point anywhere such that both ends stay on the grid (if the wall is large enough).
+      // Base point anywhere such that both ends stay on the grid (if the wall is large enough);
+      // on a periodic torus anywhere at all, the lag measured minimum-image.
       Eigen::Vector2d p(uniform01(rng) * ex, uniform01(rng) * ey);
       Eigen::Vector2d q = p + d;
+      if (periodic_) {
+        worst = std::max(worst, std::abs(interpolated_covariance(p, q) - (*cov_)(wall_.separation(p, q).norm())));
+        continue;
+      }
       if (q.x() < 0 || q.x() > ex || q.y() < 0 || q.y() > ey) {
         q = p - d;
         if (q.x() < 0 || q.x() > ex || q.y() < 0 || q.y() > ey) continue;
@@ -222,9 +282,9 @@ void FftGrf::interpolate(const std::vector<double>& grid, const Eigen::VectorXd&
   const Eigen::Index n = points_.cols();
   out.resize(n);
   for (Eigen::Index p = 0; p < n; ++p) {
-    const Stencil s = stencil(points_(0, p), points_(1, p), h_, nx_, ny_);
+    const Stencil s = cell(points_(0, p), points_(1, p));
     double v = 0;
-    for (int a = 0; a < 4; ++a) v += s.w[a] * grid[static_cast<size_t>(s.i + s.di[a]) * ny_ + (s.j + s.dj[a])];
+    for (int a = 0; a < 4; ++a) v += s.w[a] * grid[node(s, a)];
     out[p] = v + nugget_sd_[p] * nugget[p];
   }
 }

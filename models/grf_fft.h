@@ -16,6 +16,12 @@
 // most Σ|λ₋|/M, added to the stated error); else the torus is doubled (up to max_doublings times)
 // and if that does not help a NumericalError names the covariance.
 //
+// Periodic wall (WallGeometry::periodic): the torus is the wall's own period, mx = lx / hx and
+// my = ly / hy nodes (hx, hy <= h, FFT-friendly counts), with no padding and no wrapped-lag error:
+// the torus covariance c(d) = C(|min-image lag|) is the one the analyser's minimum-image distances
+// assume. It has no larger torus to double into, so negative eigenvalue mass beyond the clipping
+// limit is a NumericalError.
+//
 // Interpolation: Y(p) = Σ_a w_a(p) Z(g_a) over the 4 nodes of p's cell, plus an independent
 // N(0, C(0) - Var_interp(p)) term, so every point has the exact variance C(0) (the marginal
 // transform needs N(0, 1) marginals). A covariance's nugget stays off the grid (the grid carries
@@ -35,6 +41,8 @@
 
 namespace granforce {
 
+struct Stencil;  // a point's grid cell and bilinear weights (grf_fft.cc)
+
 struct FftGrfOptions {
   double spacing = 0;                   // grid spacing h; 0: resolution_length / 8
   double max_negative_fraction = 1e-3;  // clipped eigenvalue mass allowed, Σ|λ₋| / Σλ₊
@@ -51,7 +59,8 @@ class FftGrf {
   // Two independent fields from one FFT (real and imaginary part).
   std::pair<Eigen::VectorXd, Eigen::VectorXd> sample_pair(Rng& rng) const;
 
-  double spacing() const { return h_; }
+  double spacing() const { return h_; }  // hx (= hy off a periodic wall)
+  double spacing_y() const { return hy_; }
   int grid_x() const { return nx_; }
   int grid_y() const { return ny_; }
   int torus_x() const { return mx_; }
@@ -62,13 +71,17 @@ class FftGrf {
   double interpolated_covariance(const Eigen::Vector2d& p, const Eigen::Vector2d& q) const;
 
  private:
+  Stencil cell(double x, double y) const;      // the stencil of point (x, y), wrapped on a periodic torus
+  size_t node(const Stencil& s, int a) const;  // grid index of the stencil's node a
   void interpolate(const std::vector<double>& grid, const Eigen::VectorXd& nugget, Eigen::VectorXd& out) const;
   void synthesize(Rng& rng, std::vector<double>& re, std::vector<double>& im) const;
   double probe_error() const;
 
   const IsotropicCovariance* cov_;
   Eigen::Matrix2Xd points_;
-  double h_;
+  double h_, hy_;  // grid spacings along x (h_) and y
+  bool periodic_ = false;
+  WallGeometry wall_;
   int nx_, ny_, mx_, my_;
   std::vector<double> sqrt_lambda_;  // √(λ/M), mx·my, row-major (x slow, y fast)
   Eigen::VectorXd nugget_sd_;        // √(C(0) - Var_interp(p)) per point

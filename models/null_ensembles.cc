@@ -32,7 +32,8 @@ bool exact_is_cheaper(const WallForceField& field, const IsotropicCovariance& co
   if (field.size() <= kExactLimit) return true;
   if (field.size() > kExactMax) return false;
   const double h = cov.resolution_length() / 8;
-  const double m = (field.wall.lx / h + cov.range() / h) * (field.wall.ly / h + cov.range() / h);
+  const double pad = field.wall.periodic ? 0.0 : cov.range() / h;  // a periodic wall's torus is its period
+  const double m = (field.wall.lx / h + pad) * (field.wall.ly / h + pad);
   return n * n * n / 3 + realisations * n * n < realisations * 5 * m * std::log2(std::max(m, 2.0));
 }
 constexpr int kTypicalRealisations = 200;  // the interval's default; the choice only sets the speed
@@ -123,6 +124,7 @@ struct CopulaWall {
   std::unique_ptr<FftGrf> fast;
   Eigen::Index size = 0;
   std::string fit;
+  std::string method;  // how its field is drawn, for the description
 };
 
 // Is there spatial correlation to model? T = Σ_walls Σ_{r < 5 r_max} pairs_k ρ̂_k² (a portmanteau
@@ -191,10 +193,25 @@ class CopulaEnsemble final : public ForceEnsemble {
       }
       if (cw->cov) {
         ++correlated;
-        if (exact_is_cheaper(field, *cw->cov, kTypicalRealisations))
-          cw->exact = std::make_unique<ExactGrf>(field.positions, *cw->cov);
-        else
-          cw->fast = std::make_unique<FftGrf>(field.wall, field.positions, *cw->cov);
+        const std::string where = field.wall.periodic ? ", minimum-image" : "";
+        try {
+          if (exact_is_cheaper(field, *cw->cov, kTypicalRealisations)) {
+            cw->exact = std::make_unique<ExactGrf>(field.positions, *cw->cov, field.wall);
+            cw->method = "exact" + where;
+          } else {
+            cw->fast = std::make_unique<FftGrf>(field.wall, field.positions, *cw->cov);
+            cw->method = "FFT " + std::to_string(cw->fast->torus_x()) + " x " + std::to_string(cw->fast->torus_y()) +
+                         (field.wall.periodic ? " periodic torus" : " torus") +
+                         ", covariance error <= " + display(cw->fast->stated_error() / cw->cov->operator()(0.0), 2) +
+                         " C(0)";
+          }
+        } catch (const NumericalError& e) {
+          if (!field.wall.periodic) throw;
+          throw NumericalError("input " + std::to_string(w + 1) + ": periodic wall " + display(field.wall.lx, 6) +
+                               " x " + display(field.wall.ly, 6) + " is too small for its fitted C(r) (range " +
+                               display(cw->cov->range(), 3) + "): with minimum-image distances the covariance is " +
+                               "not positive definite (" + e.what() + ")");
+        }
       }
       walls_.push_back(std::move(cw));
     }
@@ -203,9 +220,19 @@ class CopulaEnsemble final : public ForceEnsemble {
   std::string name() const override { return "grf"; }
   std::string description() const override {
     const std::string p = fixed(p_correlation_, 2);
+    // How each correlated wall's field is drawn: once if every wall's way is the same.
+    std::string how;
+    bool same = true;
+    for (size_t w = 0; w < walls_.size(); ++w) {
+      if (walls_[w]->method.empty()) continue;
+      how += "; input " + std::to_string(w + 1) + ": " + walls_[w]->method;
+      same = same && walls_[w]->method == walls_.front()->method;
+    }
+    if (same && correlated_ > 1 && correlated_ == static_cast<int>(walls_.size()))
+      how = "; every wall's field " + walls_.front()->method;
     return "grf: Gaussian copula with each wall's C(r) fitted at the Gaussian level and its empirical marginal (" +
            std::to_string(correlated_) + " of " + std::to_string(walls_.size()) +
-           " walls correlated; correlogram permutation test p = " + p + ")";
+           " walls correlated; correlogram permutation test p = " + p + how + ")";
   }
   std::vector<Eigen::VectorXd> draw(Rng& rng) const override {
     std::vector<Eigen::VectorXd> out;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -19,6 +20,16 @@ struct WallGeometry {
   // Periodic in both in-plane directions with periods lx, ly (a slab's wall, which has no edges):
   // distances are minimum-image, every contact may be a cell centre, R_max <= min(lx, ly) / 2.
   bool periodic = false;
+
+  // The in-plane separation b - a: minimum-image on a periodic wall, plain otherwise.
+  Eigen::Vector2d separation(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    Eigen::Vector2d d = b - a;
+    if (periodic) {
+      d.x() -= lx * std::round(d.x() / lx);
+      d.y() -= ly * std::round(d.y() / ly);
+    }
+    return d;
+  }
 };
 
 // Where a field came from; written into every output's metadata.

@@ -199,6 +199,63 @@ TEST_CASE("fast GRF: sample covariance matches within sampling + stated error an
   }
 }
 
+TEST_CASE("periodic wall: exact and fast GRF correlate across the seam by minimum-image distance", "[stat][grf]") {
+  // A 40 x 32 periodic wall (a slab's) with 300 random points plus three pairs that straddle the
+  // seams: 1 apart across x = 0, 2 apart across y = 0, 1.7 apart across the corner. Matérn ν = 1.5,
+  // ℓ = 3: C = 0.89, 0.68, 0.74 C(0), while the plain distances (39, 30, 49.6) give C < 1e-7, so a
+  // field blind to the period fails every seam check by more than 30 standard errors (se ≈ 0.02). (On a
+  // 20 x 16 wall, C(8) = 0.055 at half the period and the minimum-image kernel is not positive
+  // definite: the constructor says so, and the analyser with it.)
+  // M = 4000 realisations (2000 FFT pairs); 4σ + stated error per pair, as above (6 pairs).
+  auto layout = random_layout(300, 32.0, 21);
+  layout.wall = {40.0, 32.0, 1.0, true};
+  layout.positions.row(0) *= 40.0 / 32.0;
+  Eigen::Matrix2Xd seam(2, 6);
+  seam << 0.4, 39.4, 7.0, 7.0, 0.5, 39.4,  //
+      5.0, 5.0, 1.0, 31.0, 0.6, 31.3;
+  Eigen::Matrix2Xd pts(2, layout.positions.cols() + 6);
+  pts << layout.positions, seam;
+  const int s0 = static_cast<int>(layout.positions.cols());
+  const std::vector<std::pair<int, int>> pairs = {{s0, s0 + 1}, {s0 + 2, s0 + 3}, {s0 + 4, s0 + 5}};
+  CovarianceSpec spec;
+  spec.family = "matern";
+  spec.length = 3.0;
+  const auto cov = make_covariance(spec);
+  const ExactGrf exact(pts, *cov, layout.wall);
+  CHECK(exact.reconstruction_error() < 1e-12);
+  const FftGrf fast(layout.wall, pts, *cov);
+  INFO("torus " << fast.torus_x() << " x " << fast.torus_y() << ", stated error " << fast.stated_error());
+  // The torus is the period itself: node counts times spacings give the wall's sides.
+  CHECK(std::abs(fast.torus_x() * fast.spacing() - 40.0) < 1e-12);
+  CHECK(std::abs(fast.torus_y() * fast.spacing_y() - 32.0) < 1e-12);
+  CHECK(fast.stated_error() < 0.03);
+  Rng rng = make_stream(22, 0), rng2 = make_stream(23, 0);
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> two;
+  int parity = 0;
+  std::vector<double> sf(pairs.size(), 0.0), se(pairs.size(), 0.0);
+  constexpr int m = 4000;
+  for (int r = 0; r < m; ++r) {
+    if (parity++ % 2 == 0) two = fast.sample_pair(rng);
+    const Eigen::VectorXd& zf = parity % 2 ? two.first : two.second;
+    const Eigen::VectorXd ze = exact.sample(rng2);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      sf[k] += zf[pairs[k].first] * zf[pairs[k].second];
+      se[k] += ze[pairs[k].first] * ze[pairs[k].second];
+    }
+  }
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const Eigen::Vector2d p = pts.col(pairs[k].first), q = pts.col(pairs[k].second);
+    const double d = layout.wall.separation(p, q).norm(), c = (*cov)(d);
+    const double sd = std::sqrt(((*cov)(0) * (*cov)(0) + c * c) / m);
+    INFO("seam pair " << k << ": min-image distance " << d << ", plain " << (p - q).norm() << ", C " << c
+                      << ", exact " << se[k] / m << ", fast " << sf[k] / m << ", se " << sd);
+    CHECK(d < 2.1);
+    CHECK(std::abs(se[k] / m - c) < 4 * sd);
+    CHECK(std::abs(sf[k] / m - c) < 4 * sd + fast.stated_error());
+    CHECK(std::abs(fast.interpolated_covariance(p, q) - c) <= 1.5 * fast.stated_error() + 1e-12);
+  }
+}
+
 TEST_CASE("non-positive-definite covariance is reported, not returned", "[unit][grf]") {
   // dampedcos with λ = 4 < 2πℓ = 31: S(0) = 2π Re[1/s²] < 0, not positive definite in 2D.
   const auto layout = random_layout(400, 30.0, 21);
