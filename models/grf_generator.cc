@@ -108,7 +108,7 @@ WallForceField GrfGenerator::sample(const WallForceField& layout, Rng& rng) cons
   auto& meta = out.provenance.parameters;
   try {
     if (opt_.method == "exact") {
-      const ExactGrf grf(layout.positions, warped);
+      const ExactGrf grf(layout.positions, warped, layout.wall);  // minimum-image on a periodic wall
       z = grf.sample(rng);
       meta["jitter"] = display(grf.jitter(), 6);
       meta["stated_cov_error"] = display(grf.jitter(), 6);

@@ -32,6 +32,7 @@ using namespace granforce;
 namespace {
 
 constexpr double kWall = 28.45;
+constexpr double kPeriodicWall = 40.0;
 constexpr int kTruthReps = 2000;
 
 int repetitions() {
@@ -62,10 +63,10 @@ std::vector<WallForceField> draw(const std::vector<WallForceField>& layout, cons
   return out;
 }
 
-AnalysisOptions options(CellEstimator est, double alpha, bool intervals) {
+AnalysisOptions options(CellEstimator est, double alpha, bool intervals, double r_max = 6) {
   AnalysisOptions o;
   o.cells.r_min = 1;
-  o.cells.r_max = 6;
+  o.cells.r_max = r_max;
   o.cells.r_step = 0.25;
   o.cells.cells = est;
   o.alpha = alpha;
@@ -83,9 +84,9 @@ struct Expectation {
 };
 
 Expectation expectation(const std::vector<WallForceField>& layout, const ForceFieldGenerator& g, CellEstimator est,
-                        double alpha, std::uint64_t seed) {
+                        double alpha, std::uint64_t seed, double r_max = 6) {
   std::vector<double> s(kTruthReps), t(kTruthReps);
-  const AnalysisOptions o = options(est, alpha, false);
+  const AnalysisOptions o = options(est, alpha, false, r_max);
 #pragma omp parallel for schedule(dynamic)
   for (int r = 0; r < kTruthReps; ++r) {
     const auto a = analyse_pressure_cells(draw(layout, g, seed + 1, static_cast<std::uint64_t>(r)), o);
@@ -110,14 +111,19 @@ Expectation expectation(const std::vector<WallForceField>& layout, const ForceFi
   return e;
 }
 
-void check_coverage(const std::string& which, CellEstimator est) {
-  const auto layout = rsa_walls(kWall, kWall, 6, 20261216);
+void check_coverage(const std::string& which, CellEstimator est, bool periodic = false) {
+  // Periodic: the slab's case (two edgeless walls, every contact a centre, R* up to 10), on RSA
+  // positions of two 40 x 40 walls taken as periodic (their seams keep RSA's empty strip of one
+  // r_min, which the truth sees too); the truth's GRF and the interval model's are minimum-image.
+  auto layout = periodic ? rsa_walls(kPeriodicWall, kPeriodicWall, 2, 20261220) : rsa_walls(kWall, kWall, 6, 20261216);
+  for (auto& w : layout) w.wall.periodic = periodic;
   const auto g = truth(which);
-  const Expectation e = expectation(layout, *g, est, 0, 7);
+  const double r_max = periodic ? 10 : 6;
+  const Expectation e = expectation(layout, *g, est, 0, 7, r_max);
   const int reps = repetitions();
   int cover_s = 0, cover_t = 0;
   double sd_s = 0, sd_t = 0;  // mean interval-model sd, against the true sd sqrt(kTruthReps)·se
-  const AnalysisOptions o = options(est, 0, true);
+  const AnalysisOptions o = options(est, 0, true, r_max);
   for (int r = 0; r < reps; ++r) {
     const auto a = analyse_pressure_cells(draw(layout, *g, 11, static_cast<std::uint64_t>(r)), o);
     REQUIRE(a.n_delta.has_interval);
@@ -129,9 +135,9 @@ void check_coverage(const std::string& which, CellEstimator est) {
   const double cs = static_cast<double>(cover_s) / reps, ct = static_cast<double>(cover_t) / reps;
   std::printf(
       "coverage %s %s: s* = 1/E[b] = %.4f covered %.3f (mean s %.4f); E[t] = %.4f ± %.4f covered %.3f "
-      "(sd true %.4f, model %.4f); %d repetitions\n",
+      "(sd true %.4f, model %.4f); %d repetitions%s\n",
       which.c_str(), to_string(est).c_str(), e.s_star, cs, e.s, e.t, e.t_se, ct, e.t_se * std::sqrt(kTruthReps), sd_t,
-      reps);
+      reps, periodic ? " (periodic)" : "");
   (void)sd_s;
   CHECK(std::abs(cs - 0.95) <= 0.04);
   CHECK(std::abs(ct - 0.95) <= 0.04);
@@ -150,6 +156,12 @@ TEST_CASE("interval coverage of a correlated GRF with paper cells", "[slow][stat
 }
 TEST_CASE("interval coverage of a correlated GRF with independent cells", "[slow][stat]") {
   check_coverage("grf", CellEstimator::independent);
+}
+// The slab's case, hidden (run by name: `test_interval_coverage "[.periodic]"`): one such set-up
+// costs as much as the two GRF cases above together, and CI has no room for it; its measured
+// coverage is in dem/NOTES.md, session 8.
+TEST_CASE("interval coverage of a correlated GRF on periodic walls with paper cells", "[.periodic][stat]") {
+  check_coverage("grf", CellEstimator::paper, true);
 }
 
 // Regression dilution gone: on iid forces with independent cells the mean s is near the CLT's -2.
