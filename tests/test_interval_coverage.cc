@@ -157,8 +157,8 @@ TEST_CASE("interval coverage of a correlated GRF with paper cells", "[slow][stat
 TEST_CASE("interval coverage of a correlated GRF with independent cells", "[slow][stat]") {
   check_coverage("grf", CellEstimator::independent);
 }
-// The slab's case, hidden (run by name: `test_interval_coverage "[.periodic]"`): one such set-up
-// costs as much as the two GRF cases above together, and CI has no room for it; its measured
+// The slab's case, hidden (run by name: `test_interval_coverage "[.periodic]"`): it took 18 min
+// here beside a CI run, and CI has no room for it; its measured
 // coverage is in README ("The interval"): 93.7 % for s, 94.0 % for t, 300 repetitions.
 TEST_CASE("interval coverage of a correlated GRF on periodic walls with paper cells", "[.periodic][stat]") {
   check_coverage("grf", CellEstimator::paper, true);
