@@ -160,7 +160,7 @@ TEST_CASE("interval coverage of a correlated GRF with independent cells", "[slow
 // The slab's case, hidden (run by name: `test_interval_coverage "[.periodic]"`): it took 18 min
 // here beside a CI run, and CI has no room for it; its measured
 // coverage is in README ("The interval"): 93.7 % for s, 94.0 % for t, 300 repetitions.
-TEST_CASE("interval coverage of a correlated GRF on periodic walls with paper cells", "[.periodic][stat]") {
+TEST_CASE("interval coverage of a correlated GRF on periodic walls with paper cells", "[.periodic][slow][stat]") {
   check_coverage("grf", CellEstimator::paper, true);
 }
 
