@@ -60,6 +60,14 @@ void destroy(fftw_plan plan) {
   fftw_destroy_plan(plan);
 }
 
+// The bilinear weights of a point at fractions (tx, ty) of its cell.
+void set_weights(Stencil& s, double tx, double ty) {
+  s.w[0] = (1 - tx) * (1 - ty);
+  s.w[1] = tx * (1 - ty);
+  s.w[2] = (1 - tx) * ty;
+  s.w[3] = tx * ty;
+}
+
 // On a periodic torus of nx × ny nodes (spacings hx, hy): the cell of the wrapped point; node
 // i + 1 of the last cell is node 0 (node() wraps it).
 Stencil periodic_stencil(double x, double y, double hx, double hy, int nx, int ny) {
@@ -67,11 +75,7 @@ Stencil periodic_stencil(double x, double y, double hx, double hy, int nx, int n
   const double u = x / hx - nx * std::floor(x / hx / nx), v = y / hy - ny * std::floor(y / hy / ny);
   s.i = std::clamp(static_cast<int>(std::floor(u)), 0, nx - 1);
   s.j = std::clamp(static_cast<int>(std::floor(v)), 0, ny - 1);
-  const double tx = std::clamp(u - s.i, 0.0, 1.0), ty = std::clamp(v - s.j, 0.0, 1.0);
-  s.w[0] = (1 - tx) * (1 - ty);
-  s.w[1] = tx * (1 - ty);
-  s.w[2] = (1 - tx) * ty;
-  s.w[3] = tx * ty;
+  set_weights(s, std::clamp(u - s.i, 0.0, 1.0), std::clamp(v - s.j, 0.0, 1.0));
   return s;
 }
 
@@ -79,11 +83,7 @@ Stencil stencil(double x, double y, double h, int nx, int ny) {
   Stencil s{};
   s.i = std::clamp(static_cast<int>(std::floor(x / h)), 0, nx - 2);
   s.j = std::clamp(static_cast<int>(std::floor(y / h)), 0, ny - 2);
-  const double tx = std::clamp(x / h - s.i, 0.0, 1.0), ty = std::clamp(y / h - s.j, 0.0, 1.0);
-  s.w[0] = (1 - tx) * (1 - ty);
-  s.w[1] = tx * (1 - ty);
-  s.w[2] = (1 - tx) * ty;
-  s.w[3] = tx * ty;
+  set_weights(s, std::clamp(x / h - s.i, 0.0, 1.0), std::clamp(y / h - s.j, 0.0, 1.0));
   return s;
 }
 
@@ -181,6 +181,8 @@ FftGrf::FftGrf(const WallGeometry& wall, const Eigen::Matrix2Xd& points, const I
   const Eigen::Index n = points.cols();
   nugget_sd_.resize(n);
   // Var_interp = Σ_ab w_a w_b C(|g_a - g_b|): node pairs are equal, edge or diagonal neighbours.
+  // A periodic torus has two spacings, so x and y edges are summed apart; a wall with edges keeps
+  // the one-spacing form, whose rounding its outputs' bytes were made with.
   const double c1 = cov(h_), c2 = cov(std::sqrt(2.0) * h_);
   const double cx = cov(h_), cy = cov(hy_), cd = cov(std::hypot(h_, hy_));
   for (Eigen::Index p = 0; p < n; ++p) {
