@@ -24,12 +24,7 @@ double edge_distance(const WallForceField& w, Eigen::Index i) {
 }
 
 double squared_distance(const WallGeometry& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  double dx = a.x() - b.x(), dy = a.y() - b.y();
-  if (g.periodic) {
-    dx -= g.lx * std::round(dx / g.lx);
-    dy -= g.ly * std::round(dy / g.ly);
-  }
-  return dx * dx + dy * dy;
+  return g.separation(b, a).squaredNorm();
 }
 
 // The nested independent set: greedy over a seeded random order (Fisher-Yates on our own stream,

@@ -62,12 +62,7 @@ CellSamples sample_pressure_cells_naive(const std::vector<WallForceField>& walls
       const double radius = s.r_star[k] * w.wall.r_max;
       double sum = 0, n = 0;
       for (Eigen::Index j = 0; j < w.size(); ++j) {
-        double dx = w.positions(0, j) - s.centre(0, c), dy = w.positions(1, j) - s.centre(1, c);
-        if (w.wall.periodic) {
-          dx -= w.wall.lx * std::round(dx / w.wall.lx);
-          dy -= w.wall.ly * std::round(dy / w.wall.ly);
-        }
-        if (std::sqrt(dx * dx + dy * dy) <= radius) {
+        if (w.wall.separation(s.centre.col(c), w.positions.col(j)).norm() <= radius) {
           sum += w.forces[j];
           n += 1;
         }
