@@ -33,7 +33,7 @@ void add_scene_options(CLI::App* c, dem::DemOptions& o) {
   c->add_flag("--allow-unstable", o.allow_unstable, "accept a timestep past the stability limit");
   c->add_option("--skin", o.skin, "Verlet skin (default 0.3 r_min)");
   c->add_option("--growth-steps", o.growth_steps,
-                "growth protocol: steps of growth (default 2500 fire, 20000 md, times (ratio/2)^1.5 beyond ratio 2)");
+                "growth protocol: steps of growth (default 2500 fire, 500 lbfgs, 20000 md, times (ratio/2)^1.5 beyond ratio 2)");
   c->add_option("--wall-speed", o.wall_speed, "pressure protocol: wall speed (default 0.05 r_max/t_c)");
   c->add_option("--max-steps", o.max_steps, "give up after this many steps")->capture_default_str();
   c->add_option_function<std::string>(

@@ -8,6 +8,12 @@
 // After the same 2500-step MD growth it reached static in 5831 and 9810 steps at N = 8000 and
 // 20 000 (seed 1), against FIRE's 10 050 and 21 350 (dem/NOTES.md, session 5).
 //
+// Why its growth is five times shorter (500 steps, with the hold of dem/options.h): a quicker
+// squeeze leaves L-BFGS fewer steps, and the fewer the larger the box. Steps to static, seeds
+// 1, 2, 3 (dem/NOTES.md, session 9): N = 8000: 4528, 5286, 7931; 20 000: 12 412, 6387, 8736;
+// 10⁵: 13 543, 11 987, 24 248. FIRE after its 2500-step growth: 10 200; 15 700, 27 600, 17 900;
+// 47 300 (seed 1).
+//
 // Ekin for the criterion: a minimiser has no velocity, so each iteration's move is stored as the
 // velocity it would be over one MD step, v = Δx/dt0. Ekin/Epot <= ε then bounds the last move;
 // since one iteration moves much further than one MD step, this is stricter than FIRE's Ekin.
@@ -144,13 +150,17 @@ void relax_lbfgs(Run<Law>& run) {
     gd *= shorten;
     // Backtracking line search. A rise within the energy's rounding (a sum of N terms; 1e-12 of
     // Epot is 100 times the rounding of N = 10^6 terms) is accepted: near the minimum, Armijo's
-    // decrease is below what the energy can resolve.
+    // decrease is below what the energy can resolve. A step that drives the largest overlap past
+    // r_min (or, from a state already past it, further) is shortened too, although the energy
+    // falls: from a fast growth's end (overlaps up to 0.9 r_min) full steps did so within 100
+    // iterations at N = 8000 (seed 2) and 10⁵ (seed 1), which the run's check reports as a failure.
     const double e_tol = 1e-12 * std::abs(e);
+    const double overlap_cap = std::max(run.r_min(), engine.max_overlap());
     double a = 1.0;
     int halvings = 0;
     for (;;) {
       place(a);
-      if (engine.epot() <= e + c1 * a * gd + e_tol) break;
+      if (engine.max_overlap() <= overlap_cap && engine.epot() <= e + c1 * a * gd + e_tol) break;
       if (++halvings > max_halvings) break;
       a *= 0.5;
       if (run.steps() >= opt.max_steps) run.fail_limit();

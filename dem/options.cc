@@ -101,6 +101,7 @@ RunPlan plan_run(const DemOptions& given) {
   plan.r_min = o.r_max / o.radius_ratio;
   plan.law = resolve_law(o.law, plan.r_min, o.density);
   plan.growth_steps = o.growth_steps > 0 ? o.growth_steps : default_growth_steps(o);
+  plan.growth_hold = o.relax == "lbfgs" ? kLbfgsGrowthHold : 0;
   plan.timestep = timestep_for(plan.law, plan.r_min, o.density, o.dt, o.dt_fraction);
   const Timestep& ts = plan.timestep;
   if (ts.dt > ts.stability_limit && !o.allow_unstable)
@@ -113,7 +114,7 @@ RunPlan plan_run(const DemOptions& given) {
 void validate_options(const DemOptions& opt) { (void)plan_run(opt); }
 
 long default_growth_steps(const DemOptions& o) {
-  const double base = o.relax == "md" ? 20000 : 2500;
+  const double base = o.relax == "md" ? 20000 : o.relax == "lbfgs" ? 500 : 2500;
   return std::lround(base * std::max(1.0, std::pow(o.radius_ratio / 2.0, 1.5)));
 }
 

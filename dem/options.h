@@ -30,7 +30,7 @@ struct DemOptions {
   bool allow_unstable = false;
   double skin = 0;                // Verlet skin; 0: 0.3 r_min
   long growth_steps = 0;          // 0: from the radius range, default_growth_steps() (ratio 2:
-                                  //    20000 md, 2500 fire: a quicker squeeze left FIRE fewer
+                                  //    20000 md, 2500 fire, 500 lbfgs: a quicker squeeze left FIRE fewer
                                   //    steps, 9.5-13.4 k against 18-29 k at N = 8000)
   double initial_speed = 0.05;    // random velocity components uniform in ±(this · r_max / t_c)
   double lattice_fraction = 0.1;  // growth: initial ν on the lattice (pressure: box 1/ν^(1/3) larger)
@@ -65,9 +65,19 @@ struct RunPlan {
   Timestep timestep;
   double r_min = 0;       // r_max / radius_ratio
   long growth_steps = 0;  // growth protocol: opt.growth_steps or default_growth_steps
+  double growth_hold = 0;  // growth protocol: radii hold while an overlap exceeds this × r_min (0: never)
 };
 
-// Growth steps from the radius range: 2500 (FIRE) or 20000 (MD) at r_max/r_min <= 2, and for a
+// Why L-BFGS's growth holds: its fast growth (500 steps at ratio 2, default_growth_steps)
+// outruns the spheres' response at some seeds. At N = 20 000, seeds 2 and 3, the largest overlap
+// reached 1.001 and 1.016 r_min at the last growth step, and the run failed there. A hold at
+// 0.9 r_min was not enough: at fixed radii the overlaps still grew by the spheres' momentum, to
+// past r_min within 100 steps (N = 8000, seed 2). At 0.7 the same seeds relax. The 2500-step growth
+// before FIRE stays below 0.64 r_min at ratio 2 (ν = 0.70, N = 2000) but reaches 0.77 at ratio 3,
+// so FIRE and MD keep their growth without a hold, and with it their bytes.
+inline constexpr double kLbfgsGrowthHold = 0.7;
+
+// Growth steps from the radius range: 2500 (FIRE), 500 (L-BFGS) or 20000 (MD) at r_max/r_min <= 2, and for a
 // wider range as many more as the contact time of the largest pair grows against the smallest:
 // G = G_2 · max(1, (ratio/2)^{3/2}).
 //

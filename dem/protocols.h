@@ -11,7 +11,9 @@
 namespace granforce::dem {
 
 // Radii grow linearly from the lattice size s0 = (lattice_fraction/ν)^(1/3) to full size over
-// the plan's growth steps (dem/options.h: default_growth_steps).
+// the plan's growth steps (dem/options.h: default_growth_steps). While the largest overlap of
+// the last force evaluation exceeds the plan's growth_hold (× r_min; RunPlan says why and when),
+// the radii hold and the step is damped MD at the same radii.
 template <class Law>
 void compress_growth(Run<Law>& run) {
   const DemOptions& opt = run.opt();
@@ -28,10 +30,19 @@ void compress_growth(Run<Law>& run) {
   set_scale(s0);
   engine.rebuild();
   engine.template compute_forces<true>();
-  for (long g = 1; g <= G; ++g) {
+  const double hold = run.plan().growth_hold;
+  const double hold_overlap = hold > 0 ? hold * run.r_min() : INFINITY;
+  long held = 0;  // consecutive holds
+  for (long g = 0, k = 1; g < G; ++k) {
+    held = engine.max_overlap() <= hold_overlap ? 0 : held + 1;
+    if (held == 0) ++g;
+    if (held > G)
+      run.fail("growth held for " + std::to_string(held) + " steps at radius scale " +
+               display(s0 + (1.0 - s0) * static_cast<double>(g) / static_cast<double>(G), 4) +
+               ": the largest overlap stays above " + display(hold, 2) + " r_min");
     const double s = s0 + (1.0 - s0) * static_cast<double>(g) / static_cast<double>(G);
     run.md_step(dt, [&] { set_scale(s); });
-    run.after_step("growth", g, G, false);
+    run.after_step("growth", k, G, false);
     if (run.steps() >= run.opt().max_steps)
       run.fail("growth did not finish within --max-steps " + std::to_string(run.opt().max_steps));
   }

@@ -140,3 +140,29 @@ TEST_CASE("the option --relax names the three relaxations when given another", "
                Catch::Contains("--relax") && Catch::Contains("lbfgs") && Catch::Contains("'cg'"));
   }
 }
+
+TEST_CASE("L-BFGS's fast growth holds the radii while an overlap exceeds 0.7 r_min", "[physics][slow]") {
+  // N = 20 000, seed 2: the 500-step growth without the hold drives an overlap past r_min at its
+  // last step (1.001 r_min, measured), which the run reports as a failure; with the hold the same
+  // start reaches static. FIRE and MD keep the 2500- and 20 000-step growths without a hold
+  // (dem/options.h says why), so their steps and bytes do not move. One L-BFGS run, ~20 s.
+  DemOptions o;
+  o.particles = 20000;
+  o.relax = "lbfgs";
+  o.seed = 2;
+  const RunPlan plan = plan_run(o);
+  CHECK(plan.growth_steps == 500);
+  CHECK(plan.growth_hold == kLbfgsGrowthHold);
+  RunPlan unheld = plan;
+  unheld.growth_hold = 0;
+  CHECK_THROWS_WITH(make_packing(unheld), Catch::Contains("beyond r_min") && Catch::Contains("at step 500"));
+  const DemResult held = make_packing(plan);
+  CHECK(held.stats.converged);
+  CHECK(held.stats.compression_steps > plan.growth_steps);  // it did hold
+  CHECK(held.stats.force_balance_residual <= o.residual);
+  CHECK(held.stats.max_overlap_over_rmin < 1.0);
+  for (const char* relax : {"fire", "md"}) {
+    o.relax = relax;
+    CHECK(plan_run(o).growth_hold == 0);
+  }
+}
