@@ -74,7 +74,9 @@ struct RunPlan {
 // 0.9 r_min was not enough: at fixed radii the overlaps still grew by the spheres' momentum, to
 // past r_min within 100 steps (N = 8000, seed 2). At 0.7 the same seeds relax. The 2500-step growth
 // before FIRE stays below 0.64 r_min at ratio 2 (ν = 0.70, N = 2000) but reaches 0.77 at ratio 3,
-// so FIRE and MD keep their growth without a hold, and with it their bytes.
+// so FIRE and MD keep their growth without a hold, and with it their bytes. Far above jamming
+// the hold gives up (dem/protocols.h) and both growths fail alike: ratio 3, ν = 0.80, N = 4000,
+// seed 1: overlap 0.356 (L-BFGS) and 0.369 (FIRE) past r_min = 0.333.
 inline constexpr double kLbfgsGrowthHold = 0.7;
 
 // Growth steps from the radius range: 2500 (FIRE), 500 (L-BFGS) or 20000 (MD) at r_max/r_min <= 2, and for a
