@@ -71,6 +71,17 @@ void relax_lbfgs(Run<Law>& run) {
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (std::size_t o = 0; o < n3; ++o) out[o] += a * v[o];
   };
+  // q = (q + c v) · scale, then the fixed-order sum w·q, in one pass.
+  auto axpy_dot = [&](double c, const std::vector<double>& v, double scale, const std::vector<double>& w) {
+    return engine.sums().template sum<1>(n, [&](int i, double* acc) {
+      const std::size_t o = 3 * static_cast<std::size_t>(i);
+      for (std::size_t a = o; a < o + 3; ++a) {
+        q[a] += c * v[a];
+        q[a] *= scale;
+      }
+      acc[0] += w[o] * q[o] + w[o + 1] * q[o + 1] + w[o + 2] * q[o + 2];
+    })[0];
+  };
   // g = -F and x0 = the positions, by id.
   auto gather = [&] {
 #pragma omp parallel for num_threads(threads) schedule(static)
@@ -115,21 +126,31 @@ void relax_lbfgs(Run<Law>& run) {
   int failed_searches = 0;
   for (long k = 1;; ++k) {
     // q = H g by the two-loop recursion; the direction is d = -q.
+    // Each axpy is fused with the dot product that follows it (one pass over the vectors where
+    // there were two; the same operations on each element, so the same bytes): newest pair to
+    // oldest, alpha_j = rho_j s_j·q and q -= alpha_j y_j; then q *= gamma; then oldest to newest,
+    // q += (alpha_j - rho_j y_j·q) s_j.
     if (stored == 0) {
       steepest();
     } else {
-      q = g;
-      for (int t = 0; t < stored; ++t) {
+      const int newest = (head - 1 + m) % m, oldest = (head - stored + m) % m;
+      double sq = engine.sums().template sum<1>(n, [&](int i, double* acc) {
+        const std::size_t o = 3 * static_cast<std::size_t>(i);
+        q[o] = g[o], q[o + 1] = g[o + 1], q[o + 2] = g[o + 2];
+        acc[0] += S[newest][o] * q[o] + S[newest][o + 1] * q[o + 1] + S[newest][o + 2] * q[o + 2];
+      })[0];
+      for (int t = 0; t + 1 < stored; ++t) {
         const int j = (head - 1 - t + m) % m;
-        alpha[j] = rho[j] * dot(S[j], q);
-        axpy(q, -alpha[j], Y[j]);
+        alpha[j] = rho[j] * sq;
+        sq = axpy_dot(-alpha[j], Y[j], 1.0, S[(head - 2 - t + m) % m]);
       }
-#pragma omp parallel for num_threads(threads) schedule(static)
-      for (std::size_t o = 0; o < n3; ++o) q[o] *= gamma;
-      for (int t = stored - 1; t >= 0; --t) {
+      alpha[oldest] = rho[oldest] * sq;
+      double yq = axpy_dot(-alpha[oldest], Y[oldest], gamma, Y[oldest]);
+      for (int t = stored - 1; t > 0; --t) {
         const int j = (head - 1 - t + m) % m;
-        axpy(q, alpha[j] - rho[j] * dot(Y[j], q), S[j]);
+        yq = axpy_dot(alpha[j] - rho[j] * yq, S[j], 1.0, Y[(head - t + m) % m]);
       }
+      axpy(q, alpha[newest] - rho[newest] * yq, S[newest]);
     }
     double gd = -dot(g, q);
     if (!(gd < 0)) {  // not downhill (the pairs no longer describe the landscape): forget them
