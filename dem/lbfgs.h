@@ -173,8 +173,9 @@ void relax_lbfgs(Run<Law>& run) {
     // Epot is 100 times the rounding of N = 10^6 terms) is accepted: near the minimum, Armijo's
     // decrease is below what the energy can resolve. A step that drives the largest overlap past
     // r_min (or, from a state already past it, further) is shortened too, although the energy
-    // falls: from a fast growth's end (overlaps up to 0.9 r_min) full steps did so within 100
-    // iterations at N = 8000 (seed 2) and 10⁵ (seed 1), which the run's check reports as a failure.
+    // falls, since the run's check would stop there with a failure. A guard, not a measured cure:
+    // the failures at step 600 first taken for L-BFGS's (N = 8000 seed 2, 10⁵ seed 1) were the
+    // growth's, at held radii (dem/options.h).
     const double e_tol = 1e-12 * std::abs(e);
     const double overlap_cap = std::max(run.r_min(), engine.max_overlap());
     double a = 1.0;
