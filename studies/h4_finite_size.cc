@@ -1,8 +1,8 @@
 // H4 finite size: is the n ∝ δ^-1.5 anomaly a finite-wall effect (the paper's open question)?
 //
 // Provenance: DEM packings (dem::make_packing: ν = 0.68, linear spring-dashpot, growth, FIRE to
-// Ekin/Epot <= 1e-7, seed --seed) at N = 2000, 8000 and 20000 (default; 100000 added with
-// --scale), or the packings given by --from DIR... (directories with wall-*.csv and summary.json,
+// Ekin/Epot <= 1e-7, seed --seed) at N = 2000, 8000 and 20000 (default; --scale: 2000 … 10⁶, every
+// one relaxed by L-BFGS unless --relax says otherwise), or the packings given by --from DIR... (directories with wall-*.csv and summary.json,
 // e.g. from `granforce dem` or `granforce import lammps`). Packings are cached in CACHE/dem-*/
 // (--cache, default packings/ beside OUT) and reused when their options match. On each packing's six walls the
 // exponents s (<n> ∝ (δ_0/μ_P)^s) and t (σ_P/μ_P ∝ R*^t) are measured, with calibrated 95 %
@@ -47,19 +47,26 @@ int main(int argc, char** argv) {
   std::string cache;
   int bootstrap = 200, ensemble = 99;
   bool scale = false;
+  std::string relax;
   std::vector<long> sizes;
   std::vector<std::string> from;
   CLI::App& app = study.app;
   app.add_option("--cache", cache, "where packings are cached (default: packings/ beside --out)");
   study.seed_option("DEM, shuffle and bootstrap seed");
   study.threads_option(2, 1, "DEM threads");
-  app.add_option("--sizes", sizes, "particle numbers (default 2000 8000 20000; --scale adds 100000)");
+  app.add_option("--sizes", sizes, "particle numbers (default 2000 8000 20000; --scale adds 100000 and 1000000)");
+  app.add_option("--relax", relax, "DEM relaxation at every N: fire (default) or lbfgs (default with --scale)")
+      ->check(CLI::IsMember({"fire", "lbfgs"}));
   app.add_option("--from", from, "packing directories (wall-*.csv, summary.json) instead of DEM runs")
       ->check(CLI::ExistingDirectory);
   app.add_option("--bootstrap", bootstrap, "interval-model realisations of the exponent intervals (>= 100)")
       ->capture_default_str();
   app.add_option("--ensemble", ensemble, "realisations of the shuffle null per row")->capture_default_str();
-  study.scale_flag(scale, "bigger run: N up to 100000");
+  // Why --scale switches to L-BFGS: FIRE's steps to static grow as N^0.6 (47 300 at N = 10⁵), so a
+  // 10⁶ cube would take hours; L-BFGS takes 13 543 at 10⁵ (dem/NOTES.md, session 9). One relaxation
+  // for every N of a run: the two routes give slightly different packings (lower Epot and z), and
+  // a size series must not mix them.
+  study.scale_flag(scale, "bigger run: N up to 10^6, relaxed by L-BFGS (about an hour on 2 cores)");
   return study.run(argc, argv, [&](studies::StudyOutput& out) {
     const std::uint64_t seed = study.seed;
     const int threads = study.threads;
@@ -67,7 +74,8 @@ int main(int argc, char** argv) {
     out.keep_outside("--cache", cache);
     for (const auto& d : from) out.keep_outside("--from", d);
     if (sizes.empty())
-      sizes = scale ? std::vector<long>{2000, 8000, 20000, 100000} : std::vector<long>{2000, 8000, 20000};
+      sizes = scale ? std::vector<long>{2000, 8000, 20000, 100000, 1000000} : std::vector<long>{2000, 8000, 20000};
+    if (relax.empty()) relax = scale ? "lbfgs" : "fire";
     StudyReport report("h4_finite_size", "H4: finite size",
                        "The anomaly (s > -2, t < -1) is a finite-wall effect: it shrinks as N grows at fixed R_max/L "
                        "and appears for shuffled forces on the same walls too.");
@@ -93,6 +101,7 @@ int main(int argc, char** argv) {
         o.volume_fraction = 0.68;
         o.seed = seed;
         o.threads = threads;
+        o.relax = relax;
         auto p = studies::study_packing(cache, o);
         packings.push_back({"N=" + std::to_string(n), n, p.walls, p.dir});
       }
@@ -121,7 +130,8 @@ int main(int argc, char** argv) {
       jp.push_back({{"label", p.label}, {"particles", p.n}, {"dir", p.dir}, {"wall_length_rmax", length}});
     }
     report.parameters() = {{"seed", seed}, {"threads", threads},      {"bootstrap", bootstrap},   {"sizes", sizes},
-                           {"from", from}, {"volume_fraction", 0.68}, {"r_max_over_l", fractions}};
+                           {"ensemble", ensemble}, {"from", from}, {"relax", from.empty() ? relax : std::string()},
+                           {"volume_fraction", 0.68}, {"r_max_over_l", fractions}};
     report.results()["packings"] = jp;
     out.text("exponents.csv", exponent_scan_csv(rows));
     out.text("radii.csv", radius_scan_csv(rows));
