@@ -1,9 +1,9 @@
 // H4 finite size: is the n ∝ δ^-1.5 anomaly a finite-wall effect (the paper's open question)?
 //
 // Provenance: DEM packings (dem::make_packing: ν = 0.68, linear spring-dashpot, growth, FIRE to
-// Ekin/Epot <= 1e-7, seed --seed) at N = 2000, 8000 and 20000 (default; --scale: 2000 … 10⁶, every
-// one relaxed by L-BFGS unless --relax says otherwise), or the packings given by --from DIR... (directories with wall-*.csv and summary.json,
-// e.g. from `granforce dem` or `granforce import lammps`). Packings are cached in CACHE/dem-*/
+// Ekin/Epot <= 1e-7, seed --seed) at N = 2000, 8000 and 20000 (default; --scale: 2000 … 10⁶,
+// every one relaxed by L-BFGS unless --relax says otherwise), or the packings given by --from
+// DIR... (directories with wall-*.csv and summary.json, e.g. from `granforce dem` or `granforce import lammps`). Packings are cached in CACHE/dem-*/
 // (--cache, default packings/ beside OUT) and reused when their options match. On each packing's six walls the
 // exponents s (<n> ∝ (δ_0/μ_P)^s) and t (σ_P/μ_P ∝ R*^t) are measured, with calibrated 95 %
 // intervals (src/cell_statistics.h), at R_max/L in {0.10, 0.15, 0.20, 0.25, 0.30} and at the fixed
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   // 10⁶ cube would take hours; L-BFGS takes 13 543 at 10⁵ (dem/NOTES.md, session 9). One relaxation
   // for every N of a run: the two routes give slightly different packings (lower Epot and z), and
   // a size series must not mix them.
-  study.scale_flag(scale, "bigger run: N up to 10^6, relaxed by L-BFGS (about an hour on 2 cores)");
+  study.scale_flag(scale, "bigger run: N up to 10^6, relaxed by L-BFGS (hours on 2 cores: the 10^6 packing alone took 82 min)");
   return study.run(argc, argv, [&](studies::StudyOutput& out) {
     const std::uint64_t seed = study.seed;
     const int threads = study.threads;
