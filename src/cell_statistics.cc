@@ -208,7 +208,7 @@ std::vector<RadiusStatistics> radius_statistics(const CellLayout& l, const std::
 
 void sweep_realisations(const CellLayout& layout, const ForceEnsemble& model, int realisations, std::uint64_t seed,
                         std::uint64_t stream_base, bool keep_values, const RealisationVisit& visit,
-                        ProgressLine* progress) {
+                        ProgressLine* progress, RealisationStore* store) {
   // Kept values (quantiles, coverage) cost fields x radii x cells doubles: smaller blocks then.
   int block = kRealisationBlock;
   if (keep_values) {
@@ -220,8 +220,13 @@ void sweep_realisations(const CellLayout& layout, const ForceEnsemble& model, in
     std::vector<std::vector<Eigen::VectorXd>> forces(static_cast<size_t>(b_count));
 #pragma omp parallel for schedule(dynamic)
     for (int b = 0; b < b_count; ++b) {
-      Rng rng = make_stream(seed, stream_base + static_cast<std::uint64_t>(k0 + b));
-      forces[static_cast<size_t>(b)] = model.draw(rng);
+      const std::uint64_t stream = stream_base + static_cast<std::uint64_t>(k0 + b);
+      if (store) {
+        forces[static_cast<size_t>(b)] = store->draw(model, seed, stream);
+      } else {
+        Rng rng = make_stream(seed, stream);
+        forces[static_cast<size_t>(b)] = model.draw(rng);
+      }
     }
     std::vector<std::vector<const Eigen::VectorXd*>> fields(static_cast<size_t>(b_count));
     for (int b = 0; b < b_count; ++b)
@@ -286,7 +291,7 @@ PowerLawFit sigma_r_fit(const std::vector<RadiusStatistics>& r, double n_min, do
 
 EnsembleExponents ensemble_exponents(const CellLayout& layout, const ForceEnsemble& model, int realisations,
                                      double alpha, double n_min, std::uint64_t seed, std::uint64_t stream_base,
-                                     ProgressLine* progress) {
+                                     ProgressLine* progress, RealisationStore* store) {
   EnsembleExponents e;
   e.n_delta.assign(static_cast<size_t>(std::max(0, realisations)), kNoValue);
   e.sigma_r = e.n_delta;
@@ -296,7 +301,7 @@ EnsembleExponents ensemble_exponents(const CellLayout& layout, const ForceEnsemb
         const auto st = radius_statistics(layout, sums, b, alpha, 0, 0, false);
         std::tie(e.n_delta[static_cast<size_t>(k)], e.sigma_r[static_cast<size_t>(k)]) = exponents_or_nan(st, n_min);
       },
-      progress);
+      progress, store);
   for (size_t k = 0; k < e.n_delta.size(); ++k)
     e.failed += !(std::isfinite(e.n_delta[k]) && std::isfinite(e.sigma_r[k]));
   return e;
@@ -389,7 +394,8 @@ CellAnalysis analyse_pressure_cells(const std::vector<WallForceField>& walls, co
                         "; pivot interval from the realisations' quantiles";
     ProgressLine line("analyze: interval realisations", opt.bootstrap, opt.progress);
     const auto e =
-        ensemble_exponents(layout, *model, opt.bootstrap, opt.alpha, opt.n_min, opt.seed, kIntervalStreams, &line);
+        ensemble_exponents(layout, *model, opt.bootstrap, opt.alpha, opt.n_min, opt.seed, kIntervalStreams,
+                                          &line, opt.realisations);
     a.interval_realisations = opt.bootstrap - e.failed;
     set_interval(a.n_delta, e.n_delta, opt.ci_level, needed, true);
     set_interval(a.sigma_r, e.sigma_r, opt.ci_level, needed, false);
@@ -399,7 +405,8 @@ CellAnalysis analyse_pressure_cells(const std::vector<WallForceField>& walls, co
     const auto model = opt.nulls[i](walls);
     ProgressLine line("analyze: null " + model->name() + " realisations", opt.ensemble, opt.progress);
     const auto e = ensemble_exponents(layout, *model, opt.ensemble, opt.alpha, opt.n_min, opt.seed,
-                                      kNullStreams + (static_cast<std::uint64_t>(i) << 24), &line);
+                                      kNullStreams + (static_cast<std::uint64_t>(i) << 24), &line,
+                                      opt.realisations);
     NullTest t;
     t.model = model->name();
     t.description = model->description();

@@ -54,6 +54,7 @@
 #include "src/power_law.h"
 #include "src/progress_line.h"
 #include "src/pressure_cells.h"
+#include "src/realisation_store.h"
 
 namespace granforce {
 
@@ -117,6 +118,9 @@ struct AnalysisOptions {
   std::vector<ForceEnsembleFactory> nulls;  // same-position null ensembles
   int ensemble = 99;                        // realisations per null
   bool progress = false;                    // progress lines on stderr (long work)
+  // Keeps the interval and null realisations for the next analysis of the same walls with the
+  // same models (exponent_scan); null: draw them here and drop them.
+  RealisationStore* realisations = nullptr;
 };
 
 struct CellAnalysis {
@@ -152,13 +156,14 @@ std::vector<RadiusStatistics> radius_statistics(const CellLayout& layout, const 
 // Realisations 0 .. K-1 of `model` on the layout (stream stream_base + k of `seed`), swept a block
 // at a time (kRealisationBlock fields per sweep: the grid walk is shared by the block). visit(k,
 // forces, sums, b) is called once per realisation, concurrently for the realisations of a block
-// (each writes only its own results); sums field b is realisation k.
+// (each writes only its own results); sums field b is realisation k. With a store, realisations
+// are taken from it and kept in it (src/realisation_store.h): the same fields, drawn once.
 constexpr int kRealisationBlock = 16;
 using RealisationVisit =
     std::function<void(int k, const std::vector<Eigen::VectorXd>& forces, const CellSums& sums, int b)>;
 void sweep_realisations(const CellLayout& layout, const ForceEnsemble& model, int realisations, std::uint64_t seed,
                         std::uint64_t stream_base, bool keep_values, const RealisationVisit& visit,
-                        ProgressLine* progress = nullptr);
+                        ProgressLine* progress = nullptr, RealisationStore* store = nullptr);
 // The same for CellSamples, rows[k] the cells used at radius k (tests, benchmarks).
 std::vector<RadiusStatistics> radius_statistics(const CellSamples& s, const std::vector<std::vector<int>>& rows,
                                                 double alpha, double force_mean, double force_sigma,
@@ -182,7 +187,7 @@ struct EnsembleExponents {
 };
 EnsembleExponents ensemble_exponents(const CellLayout& layout, const ForceEnsemble& model, int realisations,
                                      double alpha, double n_min, std::uint64_t seed, std::uint64_t stream_base,
-                                     ProgressLine* progress = nullptr);
+                                     ProgressLine* progress = nullptr, RealisationStore* store = nullptr);
 
 // Two-sided rank p-value of `observed` among the finite values of `ensemble`, with their mean and sd.
 NullStatistic rank_test(double observed, const std::vector<double>& ensemble);

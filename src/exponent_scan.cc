@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <memory>
 #include <sstream>
 
 #include "src/text.h"
@@ -15,11 +17,36 @@ double mean_wall_length(const std::vector<WallForceField>& walls) {
   return walls.empty() ? 0 : s / static_cast<double>(walls.size());
 }
 
+namespace {
+// The model `factory` builds for these walls, built now, once for every row of the scan. A
+// model that cannot be built fails each row with the same message, as it did when every row
+// built its own.
+ForceEnsembleFactory built_once(const ForceEnsembleFactory& factory, const std::vector<WallForceField>& walls) {
+  if (!factory) return factory;
+  try {
+    std::shared_ptr<const ForceEnsemble> model = factory(walls);
+    return [model](const std::vector<WallForceField>&) { return model; };
+  } catch (...) {
+    const std::exception_ptr failure = std::current_exception();
+    return [failure](const std::vector<WallForceField>&) -> std::shared_ptr<const ForceEnsemble> {
+      std::rethrow_exception(failure);
+    };
+  }
+}
+}  // namespace
+
 std::vector<ExponentScanRow> exponent_scan(const std::vector<WallForceField>& walls, const std::string& label,
                                            const std::vector<double>& r_max_list,
                                            const std::vector<CellEstimator>& estimators, const AnalysisOptions& base) {
   std::vector<ExponentScanRow> rows;
   const double length = mean_wall_length(walls);
+  // Every row analyses the same walls with the same models and seed: the models are fitted once
+  // and each realisation is drawn once (src/realisation_store.h), with the bytes of a row-by-row run.
+  AnalysisOptions shared = base;
+  RealisationStore store(kScanStoreBytes);
+  if (!shared.realisations) shared.realisations = &store;
+  if (shared.bootstrap > 0) shared.interval_model = built_once(shared.interval_model, walls);
+  for (auto& n : shared.nulls) n = built_once(n, walls);
   for (double r_max : r_max_list)
     for (CellEstimator est : estimators) {
       ExponentScanRow row;
@@ -27,7 +54,7 @@ std::vector<ExponentScanRow> exponent_scan(const std::vector<WallForceField>& wa
       row.r_max_cells = r_max;
       row.wall_length = length;
       row.estimator = to_string(est);
-      AnalysisOptions a = base;
+      AnalysisOptions a = shared;
       a.cells.r_max = r_max;
       a.cells.cells = est;
       try {

@@ -8,6 +8,7 @@
 // same-position null ensembles (AnalysisOptions::nulls), never against the CLT's -2 and -1.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,10 @@ struct ExponentScanRow {
 };
 
 // One row per (R*_max, estimator); radius grid from base.cells (r_min, r_step) up to each R*_max.
-// An R*_max beyond what the walls allow gives a row with `error` set (not an exception).
+// An R*_max beyond what the walls allow gives a row with `error` set (not an exception). The
+// interval model and the nulls are built once for the walls, and their realisations are kept
+// across rows up to kScanStoreBytes (or in base.realisations, when given).
+constexpr std::size_t kScanStoreBytes = std::size_t{1} << 30;
 std::vector<ExponentScanRow> exponent_scan(const std::vector<WallForceField>& walls, const std::string& label,
                                            const std::vector<double>& r_max_list,
                                            const std::vector<CellEstimator>& estimators, const AnalysisOptions& base);
