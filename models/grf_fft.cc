@@ -307,6 +307,63 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> FftGrf::sample_pair(Rng& rng) const 
   return out;
 }
 
-Eigen::VectorXd FftGrf::sample(Rng& rng) const { return sample_pair(rng).first; }
+// One real field from a half spectrum (FFTW's complex-to-real transform): ξ(k) complex normal with
+// E|ξ|² = 1 (each part variance 1/2), ξ(-k) = conj ξ(k) implied by the transform, and ξ real N(0, 1)
+// where k = -k. Then Y(x) = Σ_k √(λ_k/M) ξ(k) e^{2πi k·x/M} is real with covariance
+// Σ_k (λ_k/M) e^{2πi k·(x-y)/M} = c(x - y), the pair's covariance, at half the normals and half
+// the transform. In the columns k_y = 0 and k_y = my/2 (my even) both k and -k are stored, so the
+// symmetry is written there explicitly.
+void FftGrf::synthesize_real(Rng& rng, std::vector<double>& grid) const {
+  const int hy = my_ / 2 + 1;
+  const size_t half = static_cast<size_t>(mx_) * static_cast<size_t>(hy);
+  FftwComplex buf(half);
+  std::vector<double> out(static_cast<size_t>(mx_) * static_cast<size_t>(my_));
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  const double r2 = std::sqrt(0.5);
+  auto at = [&](int i, int j) -> fftw_complex& { return buf.p[static_cast<size_t>(i) * hy + j]; };
+  auto sl = [&](int i, int j) { return sqrt_lambda_[static_cast<size_t>(i) * my_ + j]; };
+  for (int i = 0; i < mx_; ++i)
+    for (int j = 0; j < hy; ++j) {
+      const bool self_column = j == 0 || 2 * j == my_;
+      if (self_column) {
+        const int ci = (mx_ - i) % mx_;  // the conjugate's row in this column
+        if (ci < i) continue;            // written with its partner
+        if (ci == i) {
+          at(i, j)[0] = sl(i, j) * normal(rng);
+          at(i, j)[1] = 0;
+          continue;
+        }
+        const double a = r2 * normal(rng), b = r2 * normal(rng);
+        at(i, j)[0] = sl(i, j) * a;
+        at(i, j)[1] = sl(i, j) * b;
+        at(ci, j)[0] = sl(ci, j) * a;
+        at(ci, j)[1] = -sl(ci, j) * b;
+        continue;
+      }
+      const double a = r2 * normal(rng), b = r2 * normal(rng);
+      at(i, j)[0] = sl(i, j) * a;
+      at(i, j)[1] = sl(i, j) * b;
+    }
+  fftw_plan plan =
+      planned([&] { return fftw_plan_dft_c2r_2d(mx_, my_, buf.p, out.data(), FFTW_ESTIMATE | FFTW_DESTROY_INPUT); });
+  fftw_execute(plan);
+  destroy(plan);
+  grid.resize(static_cast<size_t>(nx_) * ny_);
+  for (int i = 0; i < nx_; ++i)
+    for (int j = 0; j < ny_; ++j)
+      grid[static_cast<size_t>(i) * ny_ + j] = out[static_cast<size_t>(i) * my_ + j];
+}
+
+Eigen::VectorXd FftGrf::sample(Rng& rng) const {
+  std::vector<double> grid;
+  synthesize_real(rng, grid);
+  const Eigen::Index n = points_.cols();
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd nugget(n);
+  for (Eigen::Index p = 0; p < n; ++p) nugget[p] = normal(rng);
+  Eigen::VectorXd out;
+  interpolate(grid, nugget, out);
+  return out;
+}
 
 }  // namespace granforce

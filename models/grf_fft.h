@@ -55,8 +55,10 @@ class FftGrf {
  public:
   FftGrf(const WallGeometry& wall, const Eigen::Matrix2Xd& points, const IsotropicCovariance& cov,
          const FftGrfOptions& options = {});
-  Eigen::VectorXd sample(Rng& rng) const;  // one field at the points
-  // Two independent fields from one FFT (real and imaginary part).
+  // One field at the points, from a half-spectrum (complex-to-real) transform: half the normals
+  // and half the transform of a pair.
+  Eigen::VectorXd sample(Rng& rng) const;
+  // Two independent fields from one complex FFT (real and imaginary part).
   std::pair<Eigen::VectorXd, Eigen::VectorXd> sample_pair(Rng& rng) const;
 
   double spacing() const { return h_; }  // hx (= hy off a periodic wall)
@@ -75,6 +77,7 @@ class FftGrf {
   size_t node(const Stencil& s, int a) const;  // grid index of the stencil's node a
   void interpolate(const std::vector<double>& grid, const Eigen::VectorXd& nugget, Eigen::VectorXd& out) const;
   void synthesize(Rng& rng, std::vector<double>& re, std::vector<double>& im) const;
+  void synthesize_real(Rng& rng, std::vector<double>& grid) const;
   double probe_error() const;
 
   const IsotropicCovariance* cov_;

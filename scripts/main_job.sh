@@ -10,8 +10,8 @@
 # here: at 25, some realisations of the ±5 %/95 % answer had not reached the confidence and its
 # interval's lower end fell to 0), and the cell, up to its interval's upper end, should cover less
 # than the 10 % of a wall that design-cell flags. Measured (seed 1; intervals drawn with
-# minimum-image fields on the periodic walls): ±5 %/95 % at R* = 13.5 [10.8, 15.8], 5.7 % of a
-# wall, and under 10 % at the upper end too. (Before b673fcc
+# minimum-image fields on the periodic walls): ±5 %/95 % at R* = 13.5 [10.8, 16.2], 5.7 % of a
+# wall, and 8.3 % at the upper end. (Before b673fcc
 # the start left a lateral density gradient in slabs, which inflated that answer to R* = 19.25,
 # 12 % of a wall.) The slab's
 # DEM takes about 47 s on this 2-core machine; it is cached after the first run.

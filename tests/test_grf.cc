@@ -199,6 +199,52 @@ TEST_CASE("fast GRF: sample covariance matches within sampling + stated error an
   }
 }
 
+TEST_CASE("fast GRF: one field per half-spectrum transform (sample) has the target covariance", "[stat][grf]") {
+  // sample() builds one real field from a Hermitian half spectrum; sample_pair() (above) two from
+  // a full complex one. Checked on the open 20 x 20 wall of the test above (Matérn ν = 1.5, ℓ = 3,
+  // default spacing) and on a periodic 40 x 31.5 wall at spacing 0.39, whose torus is 105 x 81
+  // nodes: odd along both axes, so the self-conjugate rows and columns of an even torus (which
+  // the open wall's has) and their absence are both exercised. M = 4000 fields each. Band per lag:
+  // 4σ of the product estimate plus the stated covariance error; a false failure has probability
+  // 6.3e-5 per lag, 1e-3 for the 16 lags of this test.
+  CovarianceSpec spec;
+  spec.family = "matern";
+  spec.length = 3.0;
+  const auto cov = make_covariance(spec);
+  for (const bool periodic : {false, true}) {
+    auto layout = random_layout(300, 20.0, 11);
+    FftGrfOptions o;
+    if (periodic) {
+      layout.wall = {40.0, 31.5, 1.0, true};
+      layout.positions.row(0) *= 2.0;
+      layout.positions.row(1) *= 31.5 / 20.0;
+      o.spacing = 0.39;
+    }
+    const FftGrf fast(layout.wall, layout.positions, *cov, o);
+    INFO((periodic ? "periodic" : "open") << " wall: torus " << fast.torus_x() << " x " << fast.torus_y()
+                                          << ", stated error " << fast.stated_error());
+    if (periodic) CHECK((fast.torus_x() % 2 == 1 && fast.torus_y() % 2 == 1));
+    if (!periodic) CHECK((fast.torus_x() % 2 == 0 && fast.torus_y() % 2 == 0));
+    CHECK(fast.stated_error() < 0.03);
+    const auto pairs = pairs_at(layout.positions, {0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 12.0});
+    Rng rng = make_stream(31, periodic);
+    // On the periodic wall the target is C at the minimum-image distance.
+    std::vector<double> sums(pairs.size(), 0.0);
+    constexpr int m = 4000;
+    for (int r = 0; r < m; ++r) {
+      const Eigen::VectorXd z = fast.sample(rng);
+      for (size_t k = 0; k < pairs.size(); ++k) sums[k] += z[pairs[k].first] * z[pairs[k].second];
+    }
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const Eigen::Vector2d p = layout.positions.col(pairs[k].first), q = layout.positions.col(pairs[k].second);
+      const double c = (*cov)(layout.wall.separation(p, q).norm());
+      const double sd = std::sqrt(((*cov)(0) * (*cov)(0) + c * c) / m);
+      INFO("lag pair " << k << ": target " << c << ", estimate " << sums[k] / m << ", se " << sd);
+      CHECK(std::abs(sums[k] / m - c) < 4 * sd + fast.stated_error());
+    }
+  }
+}
+
 TEST_CASE("periodic wall: exact and fast GRF correlate across the seam by minimum-image distance", "[stat][grf]") {
   // A 40 x 32 periodic wall (a slab's) with 300 random points plus three pairs that straddle the
   // seams: 1 apart across x = 0, 2 apart across y = 0, 1.7 apart across the corner. Matérn ν = 1.5,
