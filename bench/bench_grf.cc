@@ -8,7 +8,11 @@
 //          error (largest |Cov_interp - C| over probe pairs at lags 0.25h … 3ℓ, + clipping bound).
 // Then the two acceptance timings: exact on 5000 points (goal <= 10 s) and fast on 10⁶ points at
 // h = ℓ/4 (goal <= 2 s), with a machine baseline in the same run (a 1000 x 1000 GEMM) so that the
-// numbers can be compared across machines as ratios. Writes OUT_DIR/bench_grf.csv, .gp, .png, .json.
+// numbers can be compared across machines as ratios. On the same 10⁶-point generator it also times
+// a field by sample() (one half-spectrum complex-to-real transform) against a field by sample_pair()
+// (one full complex transform gives two), 4 of each, alternated, as ratios: against a pair's field,
+// and against a pair used for one field (what sample() cost before the half-spectrum transform).
+// Writes OUT_DIR/bench_grf.csv, .gp, .png, .json.
 #include <omp.h>
 
 #include <Eigen/Dense>
@@ -118,7 +122,7 @@ int main(int argc, char** argv) {
   const auto w1e6 = poisson(1000000, 77);
   FftGrfOptions o6;
   o6.spacing = spec.length / 4;
-  double t_fast_setup = 0, t_fast_sample = 0, err_fast = 0;
+  double t_fast_setup = 0, t_fast_sample = 0, err_fast = 0, t_single = 0, t_pair = 0;
   int torus = 0;
   {
     std::unique_ptr<FftGrf> g;
@@ -127,7 +131,17 @@ int main(int argc, char** argv) {
     t_fast_sample = seconds([&] { sink = g->sample(rng); });
     err_fast = g->stated_error();
     torus = g->torus_x();
+    for (int k = 0; k < 4; ++k) {
+      t_single += seconds([&] { sink = g->sample(rng); });
+      t_pair += seconds([&] { sink = g->sample_pair(rng).first; });
+    }
+    t_single /= 4;      // per field
+    t_pair /= 4 * 2.0;  // per field: a pair is two
   }
+  std::fprintf(stderr,
+               "fast 1e6 points, per field: sample() %.3f s, sample_pair() %.3f s (both halves used; ratio %.2f), "
+               "one half of a pair %.3f s (ratio %.2f)\n",
+               t_single, t_pair, t_single / t_pair, 2 * t_pair, t_single / (2 * t_pair));
   std::fprintf(
       stderr,
       "baseline GEMM 1000^3: %.3f s\nexact 5000 points: %.3f s (goal <= 10 s; %.1f GEMMs)\n"
@@ -172,6 +186,10 @@ int main(int argc, char** argv) {
   j["fast_1e6_sample_s"] = t_fast_sample;
   j["fast_1e6_torus"] = torus;
   j["fast_1e6_stated_error"] = err_fast;
+  j["fast_1e6_field_by_sample_s"] = t_single;
+  j["fast_1e6_field_by_pair_s"] = t_pair;
+  j["fast_1e6_sample_over_pair_per_field"] = t_single / t_pair;
+  j["fast_1e6_sample_over_half_pair"] = t_single / (2 * t_pair);
   Json jr = Json::array();
   for (const auto& r : rows)
     jr.push_back(
