@@ -313,14 +313,54 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> FftGrf::sample_pair(Rng& rng) const 
 // Σ_k (λ_k/M) e^{2πi k·(x-y)/M} = c(x - y), the pair's covariance, at half the normals and half
 // the transform. In the columns k_y = 0 and k_y = my/2 (my even) both k and -k are stored, so the
 // symmetry is written there explicitly.
+namespace {
+// Why per-thread scratch: on a 10⁶-particle cube's wall the torus is 4725², and its spectrum,
+// field and grid (180 MB each) were allocated afresh for every realisation; in H4 on those six
+// walls the page faults took 842 of the run's 2286 CPU-s. Each thread keeps its largest buffers
+// and reuses them (the plans are still made per call, on these arrays, with FFTW_ESTIMATE, which
+// does not touch them).
+struct RealScratch {
+  fftw_complex* spectrum = nullptr;
+  double* field = nullptr;
+  size_t spectrum_size = 0, field_size = 0;
+  std::vector<double> grid;
+  RealScratch() = default;
+  RealScratch(const RealScratch&) = delete;
+  RealScratch& operator=(const RealScratch&) = delete;
+  ~RealScratch() {
+    fftw_free(spectrum);
+    fftw_free(field);
+  }
+  void reserve(size_t spectrum_n, size_t field_n) {
+    if (spectrum_n > spectrum_size) {
+      fftw_free(spectrum);
+      spectrum = fftw_alloc_complex(spectrum_n);
+      spectrum_size = spectrum ? spectrum_n : 0;
+    }
+    if (field_n > field_size) {
+      fftw_free(field);
+      field = fftw_alloc_real(field_n);
+      field_size = field ? field_n : 0;
+    }
+    if (!spectrum || !field) throw NumericalError("FFT GRF: cannot allocate the FFT grid");
+  }
+};
+RealScratch& real_scratch() {
+  thread_local RealScratch s;
+  return s;
+}
+}  // namespace
+
 void FftGrf::synthesize_real(Rng& rng, std::vector<double>& grid) const {
   const int hy = my_ / 2 + 1;
   const size_t half = static_cast<size_t>(mx_) * static_cast<size_t>(hy);
-  FftwComplex buf(half);
-  std::vector<double> out(static_cast<size_t>(mx_) * static_cast<size_t>(my_));
+  RealScratch& scratch = real_scratch();
+  scratch.reserve(half, static_cast<size_t>(mx_) * static_cast<size_t>(my_));
+  fftw_complex* const spectrum = scratch.spectrum;
+  double* const out = scratch.field;
   boost::random::normal_distribution<double> normal(0.0, 1.0);
   const double r2 = std::sqrt(0.5);
-  auto at = [&](int i, int j) -> fftw_complex& { return buf.p[static_cast<size_t>(i) * hy + j]; };
+  auto at = [&](int i, int j) -> fftw_complex& { return spectrum[static_cast<size_t>(i) * hy + j]; };
   auto sl = [&](int i, int j) { return sqrt_lambda_[static_cast<size_t>(i) * my_ + j]; };
   for (int i = 0; i < mx_; ++i)
     for (int j = 0; j < hy; ++j) {
@@ -345,7 +385,7 @@ void FftGrf::synthesize_real(Rng& rng, std::vector<double>& grid) const {
       at(i, j)[1] = sl(i, j) * b;
     }
   fftw_plan plan =
-      planned([&] { return fftw_plan_dft_c2r_2d(mx_, my_, buf.p, out.data(), FFTW_ESTIMATE | FFTW_DESTROY_INPUT); });
+      planned([&] { return fftw_plan_dft_c2r_2d(mx_, my_, spectrum, out, FFTW_ESTIMATE | FFTW_DESTROY_INPUT); });
   fftw_execute(plan);
   destroy(plan);
   grid.resize(static_cast<size_t>(nx_) * ny_);
@@ -355,7 +395,7 @@ void FftGrf::synthesize_real(Rng& rng, std::vector<double>& grid) const {
 }
 
 Eigen::VectorXd FftGrf::sample(Rng& rng) const {
-  std::vector<double> grid;
+  std::vector<double>& grid = real_scratch().grid;
   synthesize_real(rng, grid);
   const Eigen::Index n = points_.cols();
   boost::random::normal_distribution<double> normal(0.0, 1.0);
