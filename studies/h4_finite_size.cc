@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   // 10⁶ cube would take hours; L-BFGS takes 13 543 at 10⁵ (dem/NOTES.md, session 9). One relaxation
   // for every N of a run: the two routes give slightly different packings (lower Epot and z), and
   // a size series must not mix them.
-  study.scale_flag(scale, "bigger run: N up to 10^6, relaxed by L-BFGS (hours on 2 cores: the 10^6 packing alone took 82 min)");
+  study.scale_flag(scale, "bigger run: N up to 10^6, relaxed by L-BFGS (about 1.5 h on 2 cores: the 10^6 packing "
+                    "alone took 82 min; with the packings cached, the five sizes' analyses took 5 min)");
   return study.run(argc, argv, [&](studies::StudyOutput& out) {
     const std::uint64_t seed = study.seed;
     const int threads = study.threads;
