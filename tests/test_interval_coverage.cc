@@ -24,6 +24,7 @@
 #include "models/grf_generator.h"
 #include "models/iid_generators.h"
 #include "models/null_ensembles.h"
+#include "tests/correlated_grf.h"
 #include "study_support/study_walls.h"
 #include "src/cell_statistics.h"
 
@@ -44,13 +45,7 @@ std::shared_ptr<const ForceFieldGenerator> truth(const std::string& which) {
   ForcePdfOptions po;
   if (which == "iid") return std::make_shared<IidForceGenerator>(make_force_pdf("uniform", po));
   // Correlated: exponential C(r), ℓ = 2 r_max, q-model marginal (C = 1.8), exact Cholesky.
-  CovarianceSpec cs;
-  cs.family = "exponential";
-  cs.length = 2.0;
-  GrfOptions go;
-  go.method = "exact";
-  go.marginal = make_force_pdf("qmodel", po);
-  return std::make_shared<GrfGenerator>(make_covariance(cs), go);
+  return testing::correlated_qmodel_grf(2.0);
 }
 
 std::vector<WallForceField> draw(const std::vector<WallForceField>& layout, const ForceFieldGenerator& g,

@@ -7,14 +7,12 @@
 
 #include <memory>
 
-#include "models/force_pdfs.h"
-#include "models/grf_covariance.h"
-#include "models/grf_generator.h"
 #include "models/null_ensembles.h"
 #include "models/rsa_layout.h"
 #include "src/cell_statistics.h"
 #include "src/exponent_scan.h"
 #include "src/realisation_store.h"
+#include "tests/correlated_grf.h"
 
 using namespace granforce;
 
@@ -23,21 +21,14 @@ namespace {
 // Two 40 x 40 walls of RSA contacts with correlated forces (exponential C(r), ℓ = 2 r_max,
 // q-model marginal), so the interval model fits a GRF and draws through it.
 std::vector<WallForceField> walls() {
-  ForcePdfOptions po;
-  CovarianceSpec cs;
-  cs.family = "exponential";
-  cs.length = 2.0;
-  GrfOptions go;
-  go.method = "exact";
-  go.marginal = make_force_pdf("qmodel", po);
-  const GrfGenerator g(make_covariance(cs), go);
+  const auto g = testing::correlated_qmodel_grf(2.0);
   RsaOptions ro;
   ro.lx = ro.ly = 40;
   std::vector<WallForceField> out;
   for (std::uint64_t w = 0; w < 2; ++w) {
     Rng layout_rng = make_stream(7, w);
     Rng force_rng = make_stream(8, w);
-    out.push_back(g.sample(rsa_layout(ro, layout_rng), force_rng));
+    out.push_back(g->sample(rsa_layout(ro, layout_rng), force_rng));
   }
   return out;
 }
