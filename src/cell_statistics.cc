@@ -393,9 +393,8 @@ CellAnalysis analyse_pressure_cells(const std::vector<WallForceField>& walls, co
     a.interval_method = "parametric bootstrap on the input's positions: " + model->description() +
                         "; pivot interval from the realisations' quantiles";
     ProgressLine line("analyze: interval realisations", opt.bootstrap, opt.progress);
-    const auto e =
-        ensemble_exponents(layout, *model, opt.bootstrap, opt.alpha, opt.n_min, opt.seed, kIntervalStreams,
-                                          &line, opt.realisations);
+    const auto e = ensemble_exponents(layout, *model, opt.bootstrap, opt.alpha, opt.n_min, opt.seed,
+                                      kIntervalStreams, &line, opt.realisations);
     a.interval_realisations = opt.bootstrap - e.failed;
     set_interval(a.n_delta, e.n_delta, opt.ci_level, needed, true);
     set_interval(a.sigma_r, e.sigma_r, opt.ci_level, needed, false);
