@@ -11,7 +11,7 @@
 # interval's lower end fell to 0), and the cell, up to its interval's upper end, should cover less
 # than the 10 % of a wall that design-cell flags. Measured (seed 1; intervals drawn with
 # minimum-image fields on the periodic walls): ±5 %/95 % at R* = 13.5 [10.8, 16.2], 5.7 % of a
-# wall, and 8.3 % at the upper end. (Before b673fcc
+# wall, and at the upper end a cell's area is pi 16.2^2 / 100^2 = 8.3 % of the wall. (Before b673fcc
 # the start left a lateral density gradient in slabs, which inflated that answer to R* = 19.25,
 # 12 % of a wall.) The slab's
 # DEM takes about 47 s on this 2-core machine; it is cached after the first run.
