@@ -36,6 +36,10 @@ struct DesignOptions {
   std::uint64_t seed = 1;
   ForceEnsembleFactory interval_model;  // empty: no interval
   bool progress = false;                // progress lines on stderr (long work)
+  // Optional: keeps the interval model's realisations for a later call with the same model (the
+  // factory must then return the same object), e.g. two tolerances on one set of walls. The
+  // realisations, and so the bytes, are those a call without it draws (src/realisation_store.h).
+  RealisationStore* realisations = nullptr;
 };
 
 struct DesignAnswer {

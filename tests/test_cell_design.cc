@@ -65,6 +65,50 @@ TEST_CASE("design-cell: the direct answer is the first radius from which coverag
   CHECK(d.direct.r_star <= d.direct.r_star_high);
 }
 
+// The model check: an interval model that reproduces the walls (the default copula on iid
+// forces) gives no warning; one whose forces spread ten times less than the walls' reaches the
+// confidence at the smallest radius in every realisation, far below the walls' own R*, and the
+// answer is flagged. The check's false alarm for a right model is about 1 % (a rank p < 0.01 of
+// the walls' value among 200 realisations); the seeds here are fixed, so this is one draw of it.
+namespace {
+class NarrowEnsemble : public ForceEnsemble {
+ public:
+  explicit NarrowEnsemble(const std::vector<WallForceField>& walls) : walls_(walls) {}
+  std::string name() const override { return "narrow"; }
+  std::string description() const override { return "the walls' forces pulled to their mean by 0.9"; }
+  std::vector<Eigen::VectorXd> draw(Rng&) const override {
+    std::vector<Eigen::VectorXd> out;
+    for (const auto& w : walls_) {
+      const Eigen::VectorXd& f = w.forces;
+      const double m = f.mean();
+      out.push_back((f.array() - m) * 0.1 + m);
+    }
+    return out;
+  }
+
+ private:
+  std::vector<WallForceField> walls_;
+};
+bool has_model_warning(const CellDesign& d) {
+  for (const auto& w : d.warnings)
+    if (w.find("does not reproduce") != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("design-cell: an interval model that does not reproduce the walls' answer is flagged", "[unit]") {
+  const auto walls = iid_walls(40, 4, 5);
+  const CellDesign right = design_cell(walls, options(0.30, 0.90));
+  REQUIRE(right.direct.found);
+  CHECK_FALSE(has_model_warning(right));
+  DesignOptions o = options(0.30, 0.90);
+  o.interval_model = [](const std::vector<WallForceField>& w) { return std::make_shared<NarrowEnsemble>(w); };
+  const CellDesign wrong = design_cell(walls, o);
+  REQUIRE(wrong.direct.found);
+  CHECK(wrong.direct.r_star > o.cells.r_min);
+  CHECK(has_model_warning(wrong));
+}
+
 // A tight tolerance on small walls: no grid radius reaches it, the answer is the power law, and a
 // cell that covers more than max_wall_fraction of a wall is flagged.
 TEST_CASE("design-cell: an answer larger than a tenth of the wall is flagged", "[unit]") {
