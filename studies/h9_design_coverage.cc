@@ -38,6 +38,7 @@
 #include "src/rng.h"
 #include "src/study_report.h"
 #include "src/text.h"
+#include "study_support/source_comparison.h"
 #include "study_support/stopwatch.h"
 #include "study_support/study_packings.h"
 #include "study_support/study_program.h"
@@ -76,7 +77,7 @@ std::vector<WallForceField> with_forces(const std::vector<WallForceField>& walls
 int main(int argc, char** argv) {
   studies::StudyProgram study("h9_design_coverage",
                               "H9: coverage of the sensor-design intervals on the main job's slab walls");
-  std::string from, cache;
+  std::string from, cache, world_name = "interval-model";
   int reps = 100, truth_reps = 400, bootstrap = 200;
   double r_min = 1, r_max = 35;
   CLI::App& app = study.app;
@@ -93,6 +94,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--bootstrap", bootstrap, "interval-model realisations per interval (>= 100)")
       ->check(CLI::Range(100, 100000))
+      ->capture_default_str();
+  app.add_option("--world", world_name,
+                 "the world the walls are drawn from: interval-model (fitted to the walls), or a source of H3's "
+                 "table by its label or generator name (e.g. exchange: conservative, with the DEM's variance "
+                 "suppression)")
       ->capture_default_str();
   app.add_option("--r-min", r_min, "smallest R*")->capture_default_str();
   app.add_option("--r-max", r_max, "largest R* (the main job's slab: 35)")->capture_default_str();
@@ -139,7 +145,21 @@ int main(int argc, char** argv) {
     par["threads"] = study.threads;
 
     const auto factory = interval_model_factory();
-    const auto world = factory(walls);
+    std::shared_ptr<const ForceEnsemble> world;
+    if (world_name == "interval-model") {
+      world = factory(walls);
+    } else {
+      const auto sources = standard_sources();
+      const auto it = std::find_if(sources.begin(), sources.end(), [&](const SourceSpec& x) {
+        return x.generator != "measured" && (x.label == world_name || x.generator == world_name);
+      });
+      if (it == sources.end()) throw InputError("--world " + world_name + ": not interval-model nor a source of H3");
+      for (const auto& [k, v] : it->options)
+        if (v.find("{layout}") != std::string::npos)
+          throw InputError("--world " + world_name + ": a source that reads the wall files is not a world here");
+      world = source_ensemble_factory(*it, std::vector<std::string>(walls.size()))(walls);
+    }
+    par["world"] = world_name;
     std::fprintf(stderr, "h9: world: %s\n", world->description().c_str());
     report.paragraph("World (fitted to " + std::to_string(walls.size()) + " walls, " + std::to_string(contacts) +
                      " contacts of " + source + "): " + world->description() + ".");
