@@ -97,34 +97,6 @@ std::pair<double, double> pivot(double v, std::vector<double> real) {
   return {std::isfinite(hi) ? std::exp(lv - (hi - med)) : 0, std::exp(lv + (med - lo))};
 }
 
-// The model check of an answer: does the interval model reproduce the walls' own value v? The
-// two-sided rank p-value of v among the realisations (ties count half; a realisation that never
-// reaches the confidence lies above every finite v), and the realisations' median and central
-// 95 % range. p < kModelCheckP says the interval's width is borrowed from a model that misses
-// the walls' pressure variance at this scale (for a model that is right, a warning with
-// probability about kModelCheckP).
-constexpr double kModelCheckP = 0.01;
-struct ModelCheck {
-  double p = 1, median = kNoValue, low = kNoValue, high = kNoValue;
-};
-ModelCheck model_check(double v, std::vector<double> real) {
-  ModelCheck c;
-  real.erase(std::remove_if(real.begin(), real.end(), [](double x) { return std::isnan(x) || !(x > 0); }), real.end());
-  if (real.size() < 20 || !(v > 0) || !std::isfinite(v)) return c;
-  double below = 0, above = 0;
-  for (double x : real) {
-    if (x < v) below += 1;
-    else if (x > v) above += 1;
-    else below += 0.5, above += 0.5;
-  }
-  const double k = static_cast<double>(real.size());
-  c.p = std::min(1.0, 2 * std::min(below, above) / k);
-  std::sort(real.begin(), real.end());
-  auto q = [&](double f) { return real[static_cast<size_t>(std::lround(f * (k - 1)))]; };
-  c.median = q(0.5), c.low = q(0.025), c.high = q(0.975);
-  return c;
-}
-
 }  // namespace
 
 CellDesign design_cell(const std::vector<WallForceField>& walls, const DesignOptions& opt) {
@@ -209,15 +181,10 @@ CellDesign design_cell(const std::vector<WallForceField>& walls, const DesignOpt
   std::tie(d.clt.r_star_low, d.clt.r_star_high) = pivot(d.clt.r_star, column(&Numbers::clt_r));
   {
     const bool direct = d.answer == "direct";
-    const DesignAnswer& a = direct ? d.direct : d.power_law;
-    const ModelCheck c = model_check(a.r_star, column(direct ? &Numbers::direct_r : &Numbers::power_r));
-    if (c.p < kModelCheckP)
-      d.warnings.push_back("the interval model does not reproduce the " + d.answer + " answer: its realisations give R* = " +
-                           display(c.median, 4) + " (95 % of them in [" + display(c.low, 4) + ", " +
-                           display(c.high, 4) + "]) where the walls give " + display(a.r_star, 4) +
-                           " (rank p = " + display(c.p, 2) + " among " + std::to_string(opt.bootstrap) +
-                           " realisations); the interval's width is that model's, which misses these walls' pressure variance at "
-                           "this scale: read the interval as indicative");
+    const std::string w = interval_model_check("the " + d.answer + " answer's R*",
+                                               (direct ? d.direct : d.power_law).r_star,
+                                               column(direct ? &Numbers::direct_r : &Numbers::power_r));
+    if (!w.empty()) d.warnings.push_back(w);
   }
   {
     std::vector<double> s;

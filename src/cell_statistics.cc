@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "src/errors.h"
 #include "src/rng.h"
@@ -307,6 +308,24 @@ EnsembleExponents ensemble_exponents(const CellLayout& layout, const ForceEnsemb
   return e;
 }
 
+std::string interval_model_check(const std::string& what, double observed, const std::vector<double>& realisations) {
+  std::vector<double> r;
+  for (double x : realisations)
+    if (!std::isnan(x)) r.push_back(std::isinf(x) ? std::copysign(std::numeric_limits<double>::max(), x) : x);
+  const NullStatistic t = rank_test(observed, r);
+  if (!(t.p_value < kModelCheckP)) return "";
+  std::sort(r.begin(), r.end());
+  auto q = [&](double f) {
+    const double v = r[static_cast<size_t>(std::lround(f * static_cast<double>(r.size() - 1)))];
+    return v == std::numeric_limits<double>::max() ? std::string("inf") : display(v, 4);
+  };
+  return "the interval model does not reproduce " + what + ": its " + std::to_string(r.size()) +
+         " realisations give " + q(0.5) + " (95 % of them in [" + q(0.025) + ", " + q(0.975) + "]) where the walls give " +
+         display(observed, 4) + " (rank p = " + display(t.p_value, 2) +
+         "); the interval's width is that model's, which misses these walls' statistics at this scale: read the "
+         "interval as indicative";
+}
+
 NullStatistic rank_test(double observed, const std::vector<double>& ensemble) {
   NullStatistic s;
   s.observed = observed;
@@ -398,6 +417,9 @@ CellAnalysis analyse_pressure_cells(const std::vector<WallForceField>& walls, co
     a.interval_realisations = opt.bootstrap - e.failed;
     set_interval(a.n_delta, e.n_delta, opt.ci_level, needed, true);
     set_interval(a.sigma_r, e.sigma_r, opt.ci_level, needed, false);
+    for (const auto& [what, value, real] : {std::tuple{"the exponent s of <n> ~ delta^s", a.n_delta.value, &e.n_delta},
+                                            std::tuple{"the exponent t of sigma_P ~ R*^t", a.sigma_r.value, &e.sigma_r}})
+      if (auto w = interval_model_check(what, value, *real); !w.empty()) a.warnings.push_back(w);
   }
   // Null tests.
   for (size_t i = 0; i < opt.nulls.size(); ++i) {

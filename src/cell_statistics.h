@@ -192,6 +192,17 @@ EnsembleExponents ensemble_exponents(const CellLayout& layout, const ForceEnsemb
 // Two-sided rank p-value of `observed` among the finite values of `ensemble`, with their mean and sd.
 NullStatistic rank_test(double observed, const std::vector<double>& ensemble);
 
+// The interval model's check: does it reproduce the observed statistic? An interval is the
+// observed value with the spread of the model's realisations (a parametric bootstrap); where the
+// observed value lies beyond nearly all of them (rank p < kModelCheckP), that spread is a world's
+// the data are not in, and the interval is flagged. For a model that is right the flag appears with
+// probability about kModelCheckP (2 %: at 200 realisations, at most one beyond the observed value;
+// at the minimum of 100, none). Returns the warning, or "" when the model passes. `what` names the
+// statistic ("the exponent s", "the direct answer's R*"); +inf realisations (a design answer that
+// never reaches the confidence) count as beyond every finite value.
+constexpr double kModelCheckP = 0.02;
+std::string interval_model_check(const std::string& what, double observed, const std::vector<double>& realisations);
+
 // Serialised forms, beside the types (src/cell_statistics_io.cc): the one serialiser of these
 // results, which `granforce analyze`, design-cell, the studies and the Python module all use.
 //   ExponentEstimate: {value, ci_low, ci_high (null without an interval), unbounded, model_stderr,

@@ -68,8 +68,9 @@ TEST_CASE("design-cell: the direct answer is the first radius from which coverag
 // The model check: an interval model that reproduces the walls (the default copula on iid
 // forces) gives no warning; one whose forces spread ten times less than the walls' reaches the
 // confidence at the smallest radius in every realisation, far below the walls' own R*, and the
-// answer is flagged. The check's false alarm for a right model is about 1 % (a rank p < 0.01 of
-// the walls' value among 200 realisations); the seeds here are fixed, so this is one draw of it.
+// answer is flagged. The check's false alarm for a right model is about 2 % (kModelCheckP: at
+// most one of 200 realisations beyond the walls' value); the seeds here are fixed, so the passing
+// case is one draw of it.
 namespace {
 class NarrowEnsemble : public ForceEnsemble {
  public:
