@@ -34,7 +34,12 @@ double fit_amplitude(const Bins& b, const std::vector<double>& g, double& a) {
 // Grid search of one family; updates `best` when it finds a lower χ².
 void search_family(const Bins& b, const std::string& family, double r_unit, MatchedFit& best, double& best_chi2) {
   std::vector<double> lengths, wavelengths{0.0};
-  for (int k = 0; k < 120; ++k) lengths.push_back(0.05 * std::pow(2000.0, k / 119.0) * r_unit);
+  // ℓ up to the measured range (the largest bin), never beyond it: see the header.
+  const double max_length = *std::max_element(b.r.begin(), b.r.end());
+  for (int k = 0; k < 120; ++k) {
+    const double ell = 0.05 * std::pow(2000.0, k / 119.0) * r_unit;
+    if (ell <= max_length || lengths.empty()) lengths.push_back(ell);
+  }
   if (family == "oscillation") {
     wavelengths.clear();
     for (int k = 0; k < 60; ++k) wavelengths.push_back(0.5 * std::pow(80.0, k / 59.0) * r_unit);

@@ -10,8 +10,14 @@
 //                                                      neighbouring contacts are anti-correlated);
 //   hyperuniform  g = (1 - r²/2ℓ²) exp(-r²/2ℓ²)       (α = 2) a negative lobe with ∫ρ d²x = 1 - a.
 // Weighted least squares, weights 1/s_k² (pair counts where a bin has no error), the shape
-// parameters on log grids (ℓ 0.05 … 100 r_max; λ 0.5 … 40 r_max), a in closed form clamped to
-// [0, 1]. "auto" (the default) takes the family of least χ²; every choice is positive definite.
+// parameters on log grids (ℓ from 0.05 r_max up to 100 r_max or the measured range, the largest
+// bin centre, whichever is less; λ 0.5 … 40 r_max), a in closed form clamped to [0, 1]. "auto"
+// (the default) takes the family of least χ²; every choice is positive definite.
+// Why ℓ stops at the measured range: beyond it the fit extrapolates, and a nearly flat ρ over the
+// bins is a wall-wide offset the data cannot tell from a longer length. On the main job's periodic
+// 100 x 100 slab walls (C(r) measured to 10 r_max) the fit without that bound chose ℓ = 100 r_max on
+// 2 of 3 new slabs (seeds 3 and 4: range about 250 r_max), which is not positive definite under
+// minimum-image distances, and the interval model failed (studies/h9_design_coverage.cc).
 //   tabulated     ρ̂ itself, linear between bin centres, ρ(0) = 1, 0 at corr_max; the GRF methods
 //                 then decide (and say) whether it is positive definite.
 // With `gaussian_level` (the marginal map of the surrogate's target PDF), each ρ̂_k is first taken

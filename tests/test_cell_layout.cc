@@ -57,31 +57,36 @@ struct Recorded {
   long centres, used;
 };
 
-// From `granforce analyze` of cd99ebc on tests/data/cube8000 (summary.json, full precision).
+// From `granforce analyze` of cd99ebc on tests/data/cube8000 (summary.json, full precision),
+// except the intervals and the grf null's numbers: those are of the commit that bounds the
+// copula's fitted length by the measured range of C(r) (models/grf_match.h), which changed the
+// interval model's and the grf null's fields on these walls (the grf null's s p-value, paper
+// cells, from 0.22 to 0.20; its other ranks, and every number that does not draw from the copula,
+// are cd99ebc's).
 const Recorded kPaper = {-1.62115530339324,
-                         -1.9935509588244393,
-                         -1.3536273751784715,
+                         -1.9940620192783631,
+                         -1.3537964655784256,
                          -1.2969541996850695,
-                         -1.463827862075569,
-                         -1.1430941117556397,
+                         -1.463111120800893,
+                         -1.1418198949656213,
                          {{"shuffle", 0.34, -1.8191670424641073, 0.04, -1.0535701744364117},
                           {"fixed-sum", 0.36, -1.778747855261099, 0.02, -1.071226106812796},
                           {"iid", 0.12, -1.833694303618083, 0.02, -1.0306857317695026},
-                          {"grf", 0.22, -1.8514257239967953, 0.02, -1.04370176316878}},
+                          {"grf", 0.2, -1.851636396911877, 0.02, -1.0438093443057876}},
                          {1.0, 1.0028530670470757, 1248.2594836822734, 783.3342781454213, 2141.132698291},
                          {6.0, 48.400855920114125, 1696.2890991637278, 103.48905667278184, 331.51739838448555},
                          701,
                          701};
 const Recorded kIndependent = {-1.4099362976341419,
-                               -2.447838544449911,
-                               -0.9896133029658497,
+                               -2.448274762605594,
+                               -0.9912482812993343,
                                -1.1985773372560367,
-                               -1.6922306881371603,
-                               -0.7435004440859345,
+                               -1.694395282873746,
+                               -0.7406246704958115,
                                {{"shuffle", 0.18, -2.206320548702748, 0.3, -0.9603839756751555},
                                 {"fixed-sum", 0.16, -2.105039393622866, 0.48, -1.0182443309860696},
                                 {"iid", 0.1, -2.2440999932555603, 0.22, -0.9581449802006841},
-                                {"grf", 0.14, -2.1552373587172924, 0.28, -0.9802105386823883}},
+                                {"grf", 0.14, -2.1551098494074816, 0.28, -0.9799374431352453}},
                                {1.0, 1.0, 942.2759877845949, 581.0520488449821, 1044.6845113612287},
                                {6.0, 47.84615384615385, 1694.4001415708976, 103.13522478124601, 185.51809238416809},
                                701,
@@ -151,12 +156,12 @@ TEST_CASE("N = 8000 cube: the cell sweep gives cd99ebc's exponents, intervals, n
     CHECK_FALSE(d.direct.found);
     CHECK(d.answer == "power_law");
     check_close(d.power_law.n, 198.08566660214038, "power-law n");
-    check_close(d.power_law.n_low, 79.84626457054202, "power-law n_low");
-    check_close(d.power_law.n_high, 368.5518034782262, "power-law n_high");
+    check_close(d.power_law.n_low, 79.84543421475618, "power-law n_low");
+    check_close(d.power_law.n_high, 371.5693662271788, "power-law n_high");
     check_close(d.power_law.r_star, 12.138115205301652, "power-law R*");
     check_close(d.exponent, -1.5531593851352148, "s at alpha = 0.05");
     check_close(d.clt.n, 687.2796365362976, "CLT n");
-    check_close(d.clt.n_low, 646.0953161839993, "CLT n_low");
+    check_close(d.clt.n_low, 646.0675731717761, "CLT n_low");
   }
 }
 
