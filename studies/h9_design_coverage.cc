@@ -19,6 +19,9 @@
 //                 --r-max step 0.25, --bootstrap realisations, seed S + 1 + r) gives each answer's
 //                 interval, for ±5 %/95 % and ±10 %/90 % (the main job's two questions; they share
 //                 one set of realisations, src/realisation_store.h).
+// --world dem instead takes the world to be the DEM: repetition r is the main job's slab at seed
+// S + 1 + r, and the truth for it the geometric mean of the other slabs' answers (run_dem_world).
+// --world NAME takes a source of H3's table (study_support/source_comparison.h) on the walls.
 // Coverage is the fraction of repetitions whose interval holds the truth; its standard error is
 // sqrt(0.95 · 0.05 / reps) (2.2 % at 100). Verdict per answer: coverage within 2 standard errors
 // of 95 % (a false "no" for a correct interval in 5 % of such checks).
@@ -72,6 +75,123 @@ std::vector<WallForceField> with_forces(const std::vector<WallForceField>& walls
   return out;
 }
 
+// --world dem: the world is the DEM itself. Repetition r is the main job's slab at seed S + 1 + r
+// (new positions and forces), with its own interval model and intervals; the truth for it is the
+// geometric mean of the other repetitions' answers (leave one out, so no interval is scored against
+// its own point). Beside coverage: the spread the intervals imply, (ln hi - ln lo) / (2 · 1.96),
+// against the spread of ln answer across the slabs.
+template <class Slab, class Options>
+void run_dem_world(studies::StudyOutput& out, std::uint64_t seed, int reps, int bootstrap, const Slab& slab,
+                   const Options& design_options) {
+  StudyReport report("h9_design_coverage", "H9: coverage of the sensor-design intervals, DEM world",
+                     "design-cell's 95 % intervals for R* and <n> hold the answer of the slab population (the "
+                     "geometric mean over independent DEM slabs) in 95 % of slabs.");
+  auto& par = report.parameters();
+  par["seed"] = seed;
+  par["world"] = "dem";
+  par["reps"] = reps;
+  par["bootstrap"] = bootstrap;
+  par["slab_seeds"] = std::to_string(seed + 1) + " ... " + std::to_string(seed + static_cast<std::uint64_t>(reps));
+  par["cells"] = "paper";
+  const auto factory = interval_model_factory();
+  const studies::Stopwatch clock;
+  std::vector<Answers> got[2];
+  std::vector<int> ok[2];
+  std::vector<std::string> failures;
+  for (int r = 0; r < reps; ++r) {
+    const std::uint64_t s = seed + 1 + static_cast<std::uint64_t>(r);
+    const auto p = slab(s);
+    std::shared_ptr<const ForceEnsemble> model;
+    std::string failure;
+    try {
+      model = factory(p.walls);
+    } catch (const NumericalError& e) {
+      failure = e.what();
+    }
+    RealisationStore store(std::size_t(1) << 30);
+    for (int qi = 0; qi < 2; ++qi) {
+      DesignOptions opt = design_options(kQuestions[qi], s);
+      opt.interval_model = [model](const std::vector<WallForceField>&) { return model; };
+      opt.realisations = &store;
+      Answers a{};
+      if (failure.empty()) try {
+          a = answers_of(design_cell(p.walls, opt));
+        } catch (const NumericalError& e) {
+          failure = e.what();
+        }
+      if (!failure.empty()) {
+        DesignOptions point = opt;
+        point.bootstrap = 0;
+        a = answers_of(design_cell(p.walls, point));  // the point answers still count for the truth
+        for (int j = 0; j < 4; ++j) a.lo[j] = a.hi[j] = kNoValue;
+        if (qi == 0) failures.push_back("seed " + std::to_string(s) + ": " + failure);
+      }
+      got[qi].push_back(a);
+      ok[qi].push_back(failure.empty());
+    }
+    std::fprintf(stderr, "h9: slab %d/%d (seed %llu, %.0f s): direct R* %.4g [%.4g, %.4g] (5pct-95)\n", r + 1, reps,
+                 static_cast<unsigned long long>(s), clock.seconds(), got[0].back().v[0], got[0].back().lo[0],
+                 got[0].back().hi[0]);
+  }
+  studies::CsvTable csv({"question", "slab_seed", "answer", "value", "ci_low", "ci_high", "truth_loo", "covers"});
+  std::ostringstream md;
+  const double se = std::sqrt(0.95 * 0.05 / reps);
+  md << "Coverage over " << reps << " independent slabs (standard error " << percent(se, 1)
+     << "); truth: the geometric mean of the other slabs' answers. Spread: sd of ln answer across the slabs, "
+        "against the mean sd the intervals imply ((ln hi - ln lo) / 3.92):\n\n"
+        "| question | answer | geometric mean over slabs | coverage | sd across slabs | sd the intervals imply | "
+        "intervals given |\n| --- | --- | ---: | ---: | ---: | ---: | ---: |\n";
+  for (int qi = 0; qi < 2; ++qi)
+    for (int j = 0; j < 4; ++j) {
+      std::vector<double> l;
+      for (const auto& a : got[qi]) l.push_back(std::log(a.v[j]));
+      double sum = 0;
+      for (double x : l) sum += x;
+      const double n = static_cast<double>(l.size());
+      double m2 = 0;
+      for (double x : l) m2 += (x - sum / n) * (x - sum / n);
+      const double sd = std::sqrt(m2 / (n - 1));
+      long covered = 0, given = 0;
+      double implied = 0;
+      for (int r = 0; r < reps; ++r) {
+        const Answers& a = got[qi][static_cast<size_t>(r)];
+        const double truth = std::exp((sum - l[static_cast<size_t>(r)]) / (n - 1));
+        const bool has = ok[qi][static_cast<size_t>(r)] && std::isfinite(a.lo[j]) && a.lo[j] > 0 && std::isfinite(a.hi[j]);
+        const bool c = has && a.lo[j] <= truth && truth <= a.hi[j];
+        covered += c;
+        given += has;
+        if (has) implied += (std::log(a.hi[j]) - std::log(a.lo[j])) / (2 * 1.959964);
+        csv.row(kQuestions[qi].label, seed + 1 + static_cast<std::uint64_t>(r), kAnswerNames[j], a.v[j], a.lo[j], a.hi[j],
+                truth, c ? 1 : 0);
+      }
+      implied = given > 0 ? implied / static_cast<double>(given) : kNoValue;
+      const double cov = static_cast<double>(covered) / reps;
+      const std::string key = std::string(kQuestions[qi].label) + "_" + kAnswerNames[j];
+      report.results()["coverage_" + key] = cov;
+      report.results()["geometric_mean_" + key] = std::exp(sum / n);
+      report.results()["sd_log_across_slabs_" + key] = sd;
+      report.results()["sd_log_implied_" + key] = implied;
+      md << "| " << kQuestions[qi].label << " | " << kAnswerNames[j] << " | " << display(std::exp(sum / n), 4) << " | "
+         << percent(cov, 1) << " | " << display(sd, 3) << " | " << display(implied, 3) << " | " << given << " |\n";
+      if (j < 2)
+        report.verdict("Does the 95 % interval of " + std::string(kAnswerNames[j]) + " (" + kQuestions[qi].label +
+                           ") cover the slab population's answer within 2 standard errors of 95 %?",
+                       std::abs(cov - 0.95) <= 2 * se,
+                       percent(cov, 1) + " of " + std::to_string(reps) + " slabs; spread across slabs " +
+                           display(sd, 3) + " in ln, the intervals imply " + display(implied, 3));
+    }
+  report.table(md.str());
+  report.results()["failed_repetitions"] = static_cast<long>(failures.size());
+  std::string p = std::to_string(failures.size()) + " of " + std::to_string(reps) +
+                  " slabs got no interval (a numerical failure of the interval model; they count as not covering).";
+  for (size_t i = 0; i < failures.size() && i < 5; ++i) p += "\n- " + failures[i];
+  report.paragraph(p);
+  report.paragraph("Each slab is one independent unit (two walls of about 4300 contacts). Time: " +
+                   display(clock.seconds(), 4) + " s.");
+  out.table("intervals.csv", csv);
+  out.commit(report);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,7 +207,7 @@ int main(int argc, char** argv) {
   study.seed_option("slab, world and interval seed");
   study.threads_option(0, 0, "OpenMP threads of the analyser and the DEM (0: default)");
   app.add_option("--reps", reps, "repetitions (walls drawn from the world, each with its own intervals)")
-      ->check(CLI::Range(20, 100000))
+      ->check(CLI::Range(3, 100000))
       ->capture_default_str();
   app.add_option("--truth-reps", truth_reps, "world fields behind each truth")
       ->check(CLI::Range(50, 100000))
@@ -96,7 +216,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(100, 100000))
       ->capture_default_str();
   app.add_option("--world", world_name,
-                 "the world the walls are drawn from: interval-model (fitted to the walls), or a source of H3's "
+                 "the world the walls are drawn from: interval-model (fitted to the walls), dem (a new slab per "
+                 "repetition, seeds S+1 ...), or a source of H3's "
                  "table by its label or generator name (e.g. exchange: conservative, with the DEM's variance "
                  "suppression)")
       ->capture_default_str();
@@ -105,22 +226,44 @@ int main(int argc, char** argv) {
   return study.run(argc, argv, [&](studies::StudyOutput& out) {
     const std::uint64_t seed = study.seed;
     if (study.threads > 0) omp_set_num_threads(study.threads);
+    // The main job's slab at seed s (made once, then reused from the cache).
+    auto slab = [&](std::uint64_t s) {
+      if (cache.empty()) cache = studies::default_cache(study.out);
+      out.keep_outside("--cache", cache);
+      dem::DemOptions o;
+      o.box = {100, 100, 12};
+      o.periodic_xy = true;
+      o.particles = 0;  // from the box
+      o.volume_fraction = 0.68;
+      o.seed = s;
+      o.threads = study.threads > 0 ? study.threads : 2;
+      o = dem::plan_run(o).opt;  // N from the box, as `granforce dem --box` takes it
+      return studies::study_packing(cache, o);
+    };
+    auto design_options = [&](const Question& q, std::uint64_t s) {
+      DesignOptions opt;
+      opt.tolerance = q.tolerance;
+      opt.confidence = q.confidence;
+      opt.cells.r_min = r_min;
+      opt.cells.r_max = r_max;
+      opt.cells.r_step = 0.25;
+      opt.cells.cells = CellEstimator::paper;
+      opt.bootstrap = bootstrap;
+      opt.seed = s;
+      return opt;
+    };
+    if (world_name == "dem") {
+      if (!from.empty()) throw InputError("--from: not with --world dem (each repetition is a slab of its own)");
+      run_dem_world(out, seed, reps, bootstrap, slab, design_options);
+      return;
+    }
     std::vector<WallForceField> walls;
     std::string source = from;
     if (!from.empty()) {
       out.keep_outside("--from", from);
       walls = studies::load_packing_dir(from).walls;
     } else {
-      if (cache.empty()) cache = studies::default_cache(study.out);
-      out.keep_outside("--cache", cache);
-      dem::DemOptions o;
-      o.box = {100, 100, 12};
-      o.periodic_xy = true;
-      o.volume_fraction = 0.68;
-      o.seed = seed;
-      o.threads = study.threads > 0 ? study.threads : 2;
-      o = dem::plan_run(o).opt;  // N from the box, as `granforce dem --box` takes it
-      const auto p = studies::study_packing(cache, o);
+      const auto p = slab(seed);
       walls = p.walls;
       source = p.dir;
     }
@@ -163,18 +306,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "h9: world: %s\n", world->description().c_str());
     report.paragraph("World (fitted to " + std::to_string(walls.size()) + " walls, " + std::to_string(contacts) +
                      " contacts of " + source + "): " + world->description() + ".");
-    auto design_options = [&](const Question& q, std::uint64_t s) {
-      DesignOptions opt;
-      opt.tolerance = q.tolerance;
-      opt.confidence = q.confidence;
-      opt.cells.r_min = r_min;
-      opt.cells.r_max = r_max;
-      opt.cells.r_step = 0.25;
-      opt.cells.cells = CellEstimator::paper;
-      opt.bootstrap = bootstrap;
-      opt.seed = s;
-      return opt;
-    };
     const studies::Stopwatch clock;
 
     // Truth: the point answers on world fields (no interval).
