@@ -11,6 +11,7 @@
 #include "src/cell_design.h"
 #include "src/errors.h"
 #include "src/field_csv.h"
+#include "src/realisation_store.h"
 #include "src/sample_statistics.h"
 
 using namespace granforce;
@@ -108,6 +109,29 @@ TEST_CASE("design-cell: an interval model that does not reproduce the walls' ans
   REQUIRE(wrong.direct.found);
   CHECK(wrong.direct.r_star > o.cells.r_min);
   CHECK(has_model_warning(wrong));
+}
+
+// Two questions on one set of realisations (DesignOptions::realisations, as H9 asks them): the
+// second call is served from the store, and both give exactly what a call without it gives.
+TEST_CASE("design-cell: a realisation store shares the interval model's fields without changing a number", "[unit]") {
+  const auto walls = iid_walls(40, 4, 5);
+  const auto model = interval_model_factory()(walls);
+  RealisationStore store(std::size_t(1) << 28);
+  for (auto [tol, conf] : {std::pair{0.30, 0.90}, std::pair{0.20, 0.95}}) {
+    DesignOptions plain = options(tol, conf);
+    plain.interval_model = [model](const std::vector<WallForceField>&) { return model; };
+    DesignOptions shared = plain;
+    shared.realisations = &store;
+    const CellDesign a = design_cell(walls, plain), b = design_cell(walls, shared);
+    CHECK(a.direct.r_star == b.direct.r_star);
+    CHECK(a.direct.r_star_low == b.direct.r_star_low);
+    CHECK(a.direct.r_star_high == b.direct.r_star_high);
+    CHECK(a.direct.n_low == b.direct.n_low);
+    CHECK(a.power_law.n_high == b.power_law.n_high);
+    CHECK(a.clt.n_low == b.clt.n_low);
+  }
+  CHECK(store.kept() == 200);
+  CHECK(store.reused() == 200);
 }
 
 // A tight tolerance on small walls: no grid radius reaches it, the answer is the power law, and a
