@@ -151,20 +151,25 @@ void run_dem_world(studies::StudyOutput& out, std::uint64_t seed, int reps, int 
       double m2 = 0;
       for (double x : l) m2 += (x - sum / n) * (x - sum / n);
       const double sd = std::sqrt(m2 / (n - 1));
-      long covered = 0, given = 0;
+      long covered = 0, given = 0, widths = 0;
       double implied = 0;
       for (int r = 0; r < reps; ++r) {
         const Answers& a = got[qi][static_cast<size_t>(r)];
         const double truth = std::exp((sum - l[static_cast<size_t>(r)]) / (n - 1));
-        const bool has = ok[qi][static_cast<size_t>(r)] && std::isfinite(a.lo[j]) && a.lo[j] > 0 && std::isfinite(a.hi[j]);
+        // An interval with an end at 0 or +inf (realisations beyond the grid) is an interval: it
+        // covers what lies inside it. It has no width in ln, so it stays out of the implied spread.
+        const bool has = ok[qi][static_cast<size_t>(r)] && !std::isnan(a.lo[j]) && !std::isnan(a.hi[j]);
         const bool c = has && a.lo[j] <= truth && truth <= a.hi[j];
         covered += c;
         given += has;
-        if (has) implied += (std::log(a.hi[j]) - std::log(a.lo[j])) / (2 * 1.959964);
+        if (has && a.lo[j] > 0 && std::isfinite(a.hi[j])) {
+          implied += (std::log(a.hi[j]) - std::log(a.lo[j])) / (2 * 1.959964);
+          ++widths;
+        }
         csv.row(kQuestions[qi].label, seed + 1 + static_cast<std::uint64_t>(r), kAnswerNames[j], a.v[j], a.lo[j], a.hi[j],
                 truth, c ? 1 : 0);
       }
-      implied = given > 0 ? implied / static_cast<double>(given) : kNoValue;
+      implied = widths > 0 ? implied / static_cast<double>(widths) : kNoValue;
       const double cov = static_cast<double>(covered) / reps;
       const std::string key = std::string(kQuestions[qi].label) + "_" + kAnswerNames[j];
       report.results()["coverage_" + key] = cov;
@@ -179,6 +184,15 @@ void run_dem_world(studies::StudyOutput& out, std::uint64_t seed, int reps, int 
                        std::abs(cov - 0.95) <= 2 * se,
                        percent(cov, 1) + " of " + std::to_string(reps) + " slabs; spread across slabs " +
                            display(sd, 3) + " in ln, the intervals imply " + display(implied, 3));
+      // The width: the implied sd against the sd across slabs, whose standard error is about
+      // sd / sqrt(2 (n - 1)) for n slabs (normal ln answers).
+      const double sd_se = sd / std::sqrt(2 * (n - 1));
+      if (j == 0)
+        report.verdict("Is the width of the " + std::string(kAnswerNames[j]) + " intervals (" + kQuestions[qi].label +
+                           ") that of the spread across slabs (implied sd within 2 standard errors of it)?",
+                       std::abs(implied - sd) <= 2 * sd_se,
+                       "implied " + display(implied, 3) + " against " + display(sd, 3) + " ± " + display(sd_se, 2) +
+                           " (ratio " + display(implied / sd, 3) + ")");
     }
   report.table(md.str());
   report.results()["failed_repetitions"] = static_cast<long>(failures.size());
