@@ -30,6 +30,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -75,6 +76,45 @@ std::vector<WallForceField> with_forces(const std::vector<WallForceField>& walls
   return out;
 }
 
+// One user's design-cell run on `walls` for both questions: the interval model fitted to them once,
+// its realisations shared by the two (src/realisation_store.h). A numerical failure of the fit or
+// the draws is what a user would get: it is kept in `failure`, and the answers are then the point
+// answers with no interval (NaN ends).
+template <class Options>
+std::array<Answers, 2> design_both(const std::vector<WallForceField>& walls, std::uint64_t seed,
+                                   const Options& design_options, std::string& failure) {
+  std::shared_ptr<const ForceEnsemble> model;
+  failure.clear();
+  try {
+    model = interval_model_factory()(walls);
+  } catch (const NumericalError& e) {
+    failure = e.what();
+  }
+  RealisationStore store(std::size_t(1) << 30);
+  std::array<Answers, 2> out{};
+  for (int qi = 0; qi < 2; ++qi) {
+    DesignOptions opt = design_options(kQuestions[qi], seed);
+    opt.interval_model = [model](const std::vector<WallForceField>&) { return model; };
+    opt.realisations = &store;
+    if (failure.empty()) try {
+        out[qi] = answers_of(design_cell(walls, opt));
+        continue;
+      } catch (const NumericalError& e) {
+        failure = e.what();
+      }
+    opt.bootstrap = 0;
+    out[qi] = answers_of(design_cell(walls, opt));
+    for (int j = 0; j < 4; ++j) out[qi].lo[j] = out[qi].hi[j] = kNoValue;
+  }
+  if (!failure.empty())  // both questions without an interval, not the first with one
+    for (auto& a : out)
+      for (int j = 0; j < 4; ++j) a.lo[j] = a.hi[j] = kNoValue;
+  return out;
+}
+
+// An interval was given (an end at 0 or +inf, realisations beyond the grid, is still an interval).
+bool has_interval(const Answers& a, int j) { return !std::isnan(a.lo[j]) && !std::isnan(a.hi[j]); }
+
 // --world dem: the world is the DEM itself. Repetition r is the main job's slab at seed S + 1 + r
 // (new positions and forces), with its own interval model and intervals; the truth for it is the
 // geometric mean of the other repetitions' answers (leave one out, so no interval is scored against
@@ -93,42 +133,16 @@ void run_dem_world(studies::StudyOutput& out, std::uint64_t seed, int reps, int 
   par["bootstrap"] = bootstrap;
   par["slab_seeds"] = std::to_string(seed + 1) + " ... " + std::to_string(seed + static_cast<std::uint64_t>(reps));
   par["cells"] = "paper";
-  const auto factory = interval_model_factory();
   const studies::Stopwatch clock;
   std::vector<Answers> got[2];
-  std::vector<int> ok[2];
   std::vector<std::string> failures;
   for (int r = 0; r < reps; ++r) {
     const std::uint64_t s = seed + 1 + static_cast<std::uint64_t>(r);
     const auto p = slab(s);
-    std::shared_ptr<const ForceEnsemble> model;
     std::string failure;
-    try {
-      model = factory(p.walls);
-    } catch (const NumericalError& e) {
-      failure = e.what();
-    }
-    RealisationStore store(std::size_t(1) << 30);
-    for (int qi = 0; qi < 2; ++qi) {
-      DesignOptions opt = design_options(kQuestions[qi], s);
-      opt.interval_model = [model](const std::vector<WallForceField>&) { return model; };
-      opt.realisations = &store;
-      Answers a{};
-      if (failure.empty()) try {
-          a = answers_of(design_cell(p.walls, opt));
-        } catch (const NumericalError& e) {
-          failure = e.what();
-        }
-      if (!failure.empty()) {
-        DesignOptions point = opt;
-        point.bootstrap = 0;
-        a = answers_of(design_cell(p.walls, point));  // the point answers still count for the truth
-        for (int j = 0; j < 4; ++j) a.lo[j] = a.hi[j] = kNoValue;
-        if (qi == 0) failures.push_back("seed " + std::to_string(s) + ": " + failure);
-      }
-      got[qi].push_back(a);
-      ok[qi].push_back(failure.empty());
-    }
+    const auto both = design_both(p.walls, s, design_options, failure);
+    if (!failure.empty()) failures.push_back("seed " + std::to_string(s) + ": " + failure);
+    for (int qi = 0; qi < 2; ++qi) got[qi].push_back(both[static_cast<size_t>(qi)]);
     std::fprintf(stderr, "h9: slab %d/%d (seed %llu, %.0f s): direct R* %.4g [%.4g, %.4g] (5pct-95)\n", r + 1, reps,
                  static_cast<unsigned long long>(s), clock.seconds(), got[0].back().v[0], got[0].back().lo[0],
                  got[0].back().hi[0]);
@@ -156,9 +170,9 @@ void run_dem_world(studies::StudyOutput& out, std::uint64_t seed, int reps, int 
       for (int r = 0; r < reps; ++r) {
         const Answers& a = got[qi][static_cast<size_t>(r)];
         const double truth = std::exp((sum - l[static_cast<size_t>(r)]) / (n - 1));
-        // An interval with an end at 0 or +inf (realisations beyond the grid) is an interval: it
-        // covers what lies inside it. It has no width in ln, so it stays out of the implied spread.
-        const bool has = ok[qi][static_cast<size_t>(r)] && !std::isnan(a.lo[j]) && !std::isnan(a.hi[j]);
+        // An interval with an end at 0 or +inf covers what lies inside it; it has no width in ln,
+        // so it stays out of the implied spread.
+        const bool has = has_interval(a, j);
         const bool c = has && a.lo[j] <= truth && truth <= a.hi[j];
         covered += c;
         given += has;
@@ -386,43 +400,21 @@ int main(int argc, char** argv) {
     // Repetitions: a wall drawn from the world, its own interval model, the two questions.
     studies::CsvTable csv({"question", "rep", "answer", "value", "ci_low", "ci_high", "truth_gm", "truth_median",
                            "covers_gm", "covers_median"});
-    long covered_gm[2][4] = {}, covered_med[2][4] = {}, finite[2][4] = {}, failed[2] = {};
+    long covered_gm[2][4] = {}, covered_med[2][4] = {}, finite[2][4] = {}, failed[1] = {};
     std::vector<std::string> failures;
     for (int r = 0; r < reps; ++r) {
       Rng rng = make_stream(seed + 37, static_cast<std::uint64_t>(r));
       const auto fields = with_forces(walls, world->draw(rng));
-      // A repetition whose interval model cannot be fitted or drawn is what a user would get as
-      // a numerical failure: it is counted, its message kept, and it covers nothing.
-      std::shared_ptr<const ForceEnsemble> model;
       std::string failure;
-      try {
-        model = factory(fields);
-      } catch (const NumericalError& e) {
-        failure = e.what();
+      const auto both = design_both(fields, seed + 1 + static_cast<std::uint64_t>(r), design_options, failure);
+      if (!failure.empty()) {
+        ++failed[0];
+        failures.push_back("repetition " + std::to_string(r) + ": " + failure);
       }
-      RealisationStore store(std::size_t(1) << 30);
-      for (int qi = 0; qi < 2; ++qi) {
-        DesignOptions opt = design_options(kQuestions[qi], seed + 1 + static_cast<std::uint64_t>(r));
-        opt.interval_model = [model](const std::vector<WallForceField>&) { return model; };
-        opt.realisations = &store;
-        Answers a{};
-        if (failure.empty()) {
-          try {
-            a = answers_of(design_cell(fields, opt));
-          } catch (const NumericalError& e) {
-            failure = e.what();
-          }
-        }
-        if (!failure.empty()) {
-          ++failed[qi];
-          if (qi == 0) failures.push_back("repetition " + std::to_string(r) + ": " + failure);
-          for (int j = 0; j < 4; ++j)
-            csv.row(kQuestions[qi].label, r, kAnswerNames[j], "nan", "nan", "nan", truth_gm[qi][j], truth_med[qi][j],
-                    0, 0);
-          continue;
-        }
+      for (int qi = 0; qi < 2; ++qi)
         for (int j = 0; j < 4; ++j) {
-          const bool ok = std::isfinite(a.lo[j]) && a.hi[j] > 0;  // kNoValue: no interval
+          const Answers& a = both[static_cast<size_t>(qi)];
+          const bool ok = has_interval(a, j);
           const bool cg = ok && a.lo[j] <= truth_gm[qi][j] && truth_gm[qi][j] <= a.hi[j];
           const bool cm = ok && a.lo[j] <= truth_med[qi][j] && truth_med[qi][j] <= a.hi[j];
           finite[qi][j] += ok;
@@ -431,7 +423,6 @@ int main(int argc, char** argv) {
           csv.row(kQuestions[qi].label, r, kAnswerNames[j], a.v[j], a.lo[j], a.hi[j], truth_gm[qi][j],
                   truth_med[qi][j], cg ? 1 : 0, cm ? 1 : 0);
         }
-      }
       std::fprintf(stderr, "h9: repetition %d/%d (%.0f s): direct R* covered %ld/%d (5pct-95), %ld failed\n", r + 1,
                    reps, clock.seconds(), covered_gm[0][0], r + 1, failed[0]);
     }
