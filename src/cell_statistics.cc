@@ -309,15 +309,17 @@ EnsembleExponents ensemble_exponents(const CellLayout& layout, const ForceEnsemb
 }
 
 std::string interval_model_check(const std::string& what, double observed, const std::vector<double>& realisations) {
-  std::vector<double> r;
+  std::vector<double> r, ranked;  // ranked: +-inf as the largest finite values, so rank_test counts them
   for (double x : realisations)
-    if (!std::isnan(x)) r.push_back(std::isinf(x) ? std::copysign(std::numeric_limits<double>::max(), x) : x);
-  const NullStatistic t = rank_test(observed, r);
+    if (!std::isnan(x)) {
+      r.push_back(x);
+      ranked.push_back(std::isinf(x) ? std::copysign(std::numeric_limits<double>::max(), x) : x);
+    }
+  const NullStatistic t = rank_test(observed, ranked);
   if (!(t.p_value < kModelCheckP)) return "";
-  std::sort(r.begin(), r.end());
-  auto q = [&](double f) {
-    const double v = r[static_cast<size_t>(std::lround(f * static_cast<double>(r.size() - 1)))];
-    return v == std::numeric_limits<double>::max() ? std::string("inf") : display(v, 4);
+  auto q = [&](double f) {  // type-7, the quantile every interval here uses
+    const double v = quantile_inplace(r, f);
+    return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : display(v, 4);
   };
   return "the interval model does not reproduce " + what + ": its " + std::to_string(r.size()) +
          " realisations give " + q(0.5) + " (95 % of them in [" + q(0.025) + ", " + q(0.975) + "]) where the walls give " +

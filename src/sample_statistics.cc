@@ -17,7 +17,11 @@ double quantile_inplace(std::vector<double>& v, double p) {
   const double a = v[lo];
   if (lo + 1 >= v.size()) return a;
   const double b = *std::min_element(v.begin() + static_cast<long>(lo) + 1, v.end());
-  return a + (h - static_cast<double>(lo)) * (b - a);
+  const double frac = h - static_cast<double>(lo);
+  // Written so that +-inf values interpolate as limits (a finite a and b = +inf give +inf for any
+  // frac > 0; equal ends give that end), where a + frac (b - a) alone would give NaN.
+  if (frac == 0 || a == b) return a;
+  return a + frac * (b - a);
 }
 
 double central_half_width(std::vector<double>& v, double alpha) {

@@ -5,7 +5,8 @@
 
 namespace granforce {
 
-// Type-7 (linear interpolation) quantile of an unsorted sample; p in [0, 1]. Reorders `v`.
+// Type-7 (linear interpolation) quantile of an unsorted sample; p in [0, 1]. Reorders `v`. Infinite
+// values are allowed and interpolate as limits (between 3 and +inf the quantile is +inf).
 double quantile_inplace(std::vector<double>& v, double p);
 
 // Half-width δ_α of the central (1-α) interval of a sample: α = 0 gives half the range,

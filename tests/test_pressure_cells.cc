@@ -2,6 +2,7 @@
 // the naive scan, and the compound-sum variance of iid forces in independent cells.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "tests/poisson_wall.h"
 #include "src/cell_statistics.h"
@@ -142,4 +143,18 @@ TEST_CASE("sample statistics: half-widths and the expected Gaussian maximum", "[
   CHECK(expected_normal_maximum(1) == 0.0);
   CHECK(expected_normal_maximum(2) == Approx(1 / std::sqrt(kPi)).epsilon(1e-9));
   CHECK(expected_normal_maximum(3) == Approx(1.5 / std::sqrt(kPi)).epsilon(1e-9));
+}
+
+TEST_CASE("sample statistics: type-7 quantiles, with infinite values as limits", "[unit][stats]") {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> v = {4, 1, 3, 2};
+  CHECK(quantile_inplace(v, 0.5) == Approx(2.5));  // h = 1.5: between 2 and 3
+  v = {4, 1, 3, 2};
+  CHECK(quantile_inplace(v, 1.0 / 3) == 2.0);  // h = 1 exactly: the second value
+  v = {1, 2, inf, inf};
+  CHECK(quantile_inplace(v, 0.5) == inf);  // between 2 and +inf
+  v = {1, 2, inf, inf};
+  CHECK(quantile_inplace(v, 1.0) == inf);  // between two +inf: +inf, not NaN
+  v = {1, 2, 3, inf};
+  CHECK(quantile_inplace(v, 0.5) == Approx(2.5));  // an infinite tail leaves the middle alone
 }
