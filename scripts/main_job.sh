@@ -59,6 +59,8 @@ for q in "0.05 0.95 5pct-95" "0.10 0.90 10pct-90"; do
   $B/granforce design-cell --from "$SLAB" --tolerance "$1" --confidence "$2" --r-max 35 --seed "$SEED" \
     --out "$OUT/slab/design-$3" > "$OUT/slab-design-$3.txt"
 done
+# Why the slab's design intervals are flagged: the split of its walls' cell variance (H10).
+$B/h10_variance_sources --from "$SLAB" --seed "$SEED" --out "$OUT/slab/variance-sources" > /dev/null
 cat > "$OUT/index.md" <<MD
 # granforce main job (seed $SEED)
 - DEM packing: $DEM/ (summary.json, wall-*.csv, contacts.csv, packing.dump for OVITO, packing.vtk)
@@ -68,6 +70,7 @@ cat > "$OUT/index.md" <<MD
 - DEM walls, independent cells: analysis-independent/cells.png
 - Sensor design on the cube (power law, extrapolated and flagged): design-5pct-95/summary.json, design-10pct-90/summary.json
 - Periodic slab: $SLAB/ (walls z0, z1); analysis to R* = 20 with the shuffle null: [slab/analysis-paper/summary.json](slab/analysis-paper/summary.json)
+- What the slab's cell variance is made of (geometry, own, correlation, coupling) against the shuffle and the interval model on the same positions (H10): [slab/variance-sources/report.md](slab/variance-sources/report.md)
 - Sensor design on the slab, answered directly by measured coverage (slab/design-*/summary.json):
 
 \`\`\`

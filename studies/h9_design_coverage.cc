@@ -258,15 +258,7 @@ int main(int argc, char** argv) {
     auto slab = [&](std::uint64_t s) {
       if (cache.empty()) cache = studies::default_cache(study.out);
       out.keep_outside("--cache", cache);
-      dem::DemOptions o;
-      o.box = {100, 100, 12};
-      o.periodic_xy = true;
-      o.particles = 0;  // from the box
-      o.volume_fraction = 0.68;
-      o.seed = s;
-      o.threads = study.threads > 0 ? study.threads : 2;
-      o = dem::plan_run(o).opt;  // N from the box, as `granforce dem --box` takes it
-      return studies::study_packing(cache, o);
+      return studies::main_job_slab(cache, s, study.threads);
     };
     auto design_options = [&](const Question& q, std::uint64_t s) {
       DesignOptions opt;

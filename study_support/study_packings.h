@@ -9,6 +9,7 @@
 // equal packing_key(O); otherwise it is made again and replaced as a whole.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -55,6 +56,20 @@ inline StudyPacking study_packing(const std::string& parent, dem::DemOptions o) 
         dir + ": the DEM did not reach a static state (Ekin/Epot = " + std::to_string(res.stats.ekin_over_epot) + ")");
   set.commit(dem::write_packing_files(set, o, res, "study-packing"));
   return load_packing_dir(dir);
+}
+
+// The main job's periodic slab (scripts/main_job.sh says why this size): `granforce dem --box
+// 100,100,12 --periodic xy --volume-fraction 0.68 --seed S`, N from the box, kept under parent/.
+inline StudyPacking main_job_slab(const std::string& parent, std::uint64_t seed, int threads) {
+  dem::DemOptions o;
+  o.box = {100, 100, 12};
+  o.periodic_xy = true;
+  o.particles = 0;  // from the box
+  o.volume_fraction = 0.68;
+  o.seed = seed;
+  o.threads = threads > 0 ? threads : 2;
+  o = dem::plan_run(o).opt;  // N from the box, as `granforce dem --box` takes it
+  return study_packing(parent, o);
 }
 
 }  // namespace granforce::studies
