@@ -29,7 +29,6 @@
 #include "src/sample_statistics.h"
 #include "src/study_report.h"
 #include "src/text.h"
-#include "study_support/stopwatch.h"
 #include "study_support/study_packings.h"
 #include "study_support/study_program.h"
 
@@ -134,7 +133,6 @@ int main(int argc, char** argv) {
       source = p.dir;
     }
     if (walls.empty()) throw InputError("no walls in " + source);
-    const studies::Stopwatch clock;
     std::vector<CellVarianceSources> layouts;
     for (const auto& w : walls) layouts.emplace_back(w, cells);  // InputError naming the largest R*_max
     std::vector<Eigen::VectorXd> own;
@@ -260,7 +258,7 @@ int main(int argc, char** argv) {
         "coupling term is what takes them below it. Units: " +
         std::to_string(walls.size()) + " walls (" + std::to_string(static_cast<long>(v.cells)) +
         " overlapping cells at " + at + "); nulls: " + std::to_string(null_reps) +
-        " realisations each, one field per wall. Time: " + display(clock.seconds(), 3) + " s.");
+        " realisations each, one field per wall.");
 
     out.figure("variance_ratio",
                "set datafile separator ','\nset key right center\nset xlabel 'R*'\nset ylabel 'σ_P² / (geometry + own)'\n"
