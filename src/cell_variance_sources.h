@@ -51,7 +51,6 @@ class CellVarianceSources {
   // Per radius of the grid. InputError if the forces are not one per contact; NumericalError if a
   // term is not finite.
   std::vector<VarianceSources> decompose(const Eigen::VectorXd& forces) const;
-  const CellLayout& layout() const { return layout_; }
 
  private:
   CellLayout layout_;

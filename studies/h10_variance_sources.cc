@@ -63,17 +63,17 @@ std::vector<FieldSplit> null_splits(const ForceEnsemble& model, const std::vecto
   return out;
 }
 
-std::vector<double> at_radius(const std::vector<FieldSplit>& reps, size_t k, double (*f)(const VarianceSources&)) {
+// One number of each realisation's pooled split at radius k.
+template <class F>
+std::vector<double> at_radius(const std::vector<FieldSplit>& reps, size_t k, F f) {
   std::vector<double> v;
   for (const auto& r : reps) v.push_back(f(r.pooled[k]));
   return v;
 }
 
-// The realisations' pooled σ_P² at radius k over `scale`.
+// The realisations' pooled σ_P² at radius k over `scale` (the walls' own iid variance).
 std::vector<double> totals_over(const std::vector<FieldSplit>& reps, size_t k, double scale) {
-  std::vector<double> v;
-  for (const auto& r : reps) v.push_back(r.pooled[k].total / scale);
-  return v;
+  return at_radius(reps, k, [scale](const VarianceSources& v) { return v.total / scale; });
 }
 
 double total_over_floor(const VarianceSources& v) { return v.total / v.geometry; }
@@ -207,6 +207,11 @@ int main(int argc, char** argv) {
     std::string per_wall;
     for (size_t w = 0; w < data.walls.size(); ++w) {
       const auto& x = data.walls[w][kt];
+      // Every cell with the same count (a lattice) has no floor to compare with.
+      if (!(x.geometry > 0))
+        throw NumericalError("wall " + std::to_string(w + 1) + ": every cell at " + display(rt, 3) +
+                             " holds the same number of contacts (var(μ n) = 0): there is no geometric floor; "
+                             "choose another --r-test");
       ratio.push_back(x.total / x.geometry);
       per_wall += (w ? ", " : "") + fixed(ratio.back(), 3);
     }
