@@ -47,6 +47,7 @@ $B/granforce design-cell --from "$DEM" --tolerance 0.05 --confidence 0.95 --r-ma
 $B/granforce design-cell --from "$DEM" --tolerance 0.10 --confidence 0.90 --r-max 6 --seed "$SEED" \
   --out "$OUT/design-10pct-90"
 echo "== 5/5 periodic slab 100 x 100 x 12 (N = 41559): analyze to R* = 20, sensor design by measured coverage" >&2
+# The same scene as studies::main_job_slab (study_support/study_packings.h), which H9 and H10 make.
 SLAB_OPTS=(--box 100,100,12 --periodic xy --volume-fraction 0.68 --seed "$SEED" --threads "$THREADS")
 SLAB="$OUT/packings/$($B/granforce dem "${SLAB_OPTS[@]}" --print-tag)"
 if [ ! -f "$SLAB/summary.json" ]; then
