@@ -1,13 +1,16 @@
 // DEM scaling bench (issue 11): steps and wall time to a static packing against N, and the
 // force-loop throughput with 1 and 2 threads, all in one run.
 //   build/bin/bench_dem_scaling [--scale] [--threads T] [--seed S] [--relax md|fire|lbfgs]
-//     [--sizes N1,N2,...]
+//     [--sizes N1,N2,...] [--slab-thickness T]
 //   build/bin/bench_dem_scaling --rate-only N [--steps K] [--slab LX,LY,LZ]   (throughput alone, on
 //     a packing of N relaxed only to Ekin/Epot <= 1e-3: a quick measurement, and the one to
 //     profile; --slab makes it a box of that shape, periodic in x and y, N = 0 taking N from it)
 // Default sizes N = 8000, 20000, 100000 (--sizes replaces them); --scale adds 10^6. Scene: the
 // `granforce dem` defaults (cube, ratio 2, ν = 0.68, LSD, growth + FIRE; --relax picks the
-// relaxation). Goals read as ratios within this run:
+// relaxation). --slab-thickness T makes each size a periodic slab instead, the scene of big walls
+// (`granforce dem --box L,L,T --periodic xy`): thickness T r_max, the square side L that holds
+// about N (dem/options.h square_side_for), N then following from the box. Goals read as ratios
+// within this run:
 //   t(1e5)/t(8000) <= 20, steps(1e5) <= 2e4, steps growing no faster than ~N^(1/3),
 //   rate(2 threads) >= 2e7 particle-steps/s for N >= 1e5, efficiency rate2/(2 rate1) >= 0.8.
 // Throughput: 300 velocity-Verlet steps (with list rebuilds as they fall) on the static packing
@@ -94,6 +97,7 @@ int main(int argc, char** argv) {
   std::string relax = "fire";
   std::vector<long> sizes;
   std::array<double, 3> slab = {0, 0, 0};
+  double slab_thickness = 0;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--scale"))
       scale = true;
@@ -121,6 +125,14 @@ int main(int argc, char** argv) {
                      argv[a]);
         return 2;
       }
+    } else if (!std::strcmp(argv[a], "--slab-thickness") && a + 1 < argc) {
+      const auto v = parse_finite(argv[++a]);
+      if (!v || !(*v > 0)) {
+        std::fprintf(stderr, "bench_dem_scaling: --slab-thickness: expected a length > 0 (units of r_max), got '%s'\n",
+                     argv[a]);
+        return 2;
+      }
+      slab_thickness = *v;
     } else if (!std::strcmp(argv[a], "--relax") && a + 1 < argc)
       relax = argv[++a];
     else if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc) {
@@ -128,7 +140,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "bench_dem_scaling: unknown argument '%s' (--scale, --threads T, --seed S, --relax md|fire|lbfgs, "
-                   "--sizes N1,N2,..., --rate-only N, --steps K, --slab LX,LY,LZ)\n",
+                   "--sizes N1,N2,..., --slab-thickness T, --rate-only N, --steps K, --slab LX,LY,LZ)\n",
                    argv[a]);
       return 2;
     }
@@ -167,13 +179,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_dem_scaling: %s\n", e.what());
     return 2;
   }
+  const std::string scene = slab_thickness > 0 ? "periodic slab L x L x " + display(slab_thickness, 4) + " r_max" : "cube";
   std::printf(
-      "# bench_dem_scaling: cube, ratio 2, nu = 0.68, LSD, growth + --relax %s, seed %llu, %d threads, load average "
+      "# bench_dem_scaling: %s, ratio 2, nu = 0.68, LSD, growth + --relax %s, seed %llu, %d threads, load average "
       "%.1f\n",
-      relax.c_str(), static_cast<unsigned long long>(seed), threads, load_average());
+      scene.c_str(), relax.c_str(), static_cast<unsigned long long>(seed), threads, load_average());
   std::printf("%10s %10s %10s %12s %14s %10s %12s %12s\n", "N", "steps", "seconds", "steps/N^1/3", "part-steps/s",
               "Ekin/Epot", "residual", "peak RSS MB");
-  std::vector<double> times, steps;
+  std::vector<double> times, steps, made;  // made: the N each run had (a slab's follows from its box)
   Packing last;
   double dt_last = 0;
   for (long n : sizes) {
@@ -182,13 +195,21 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.threads = threads;
     o.relax = relax;
+    if (slab_thickness > 0) {
+      const double side = square_side_for(n, slab_thickness, o);
+      o.box = {side, side, slab_thickness};
+      o.periodic_xy = true;
+      o.particles = 0;
+    }
     const double t0 = now_s();
     const DemResult r = make_packing(o);
     const double t = now_s() - t0;
     times.push_back(t);
     steps.push_back(static_cast<double>(r.stats.steps));
-    std::printf("%10ld %10ld %10.2f %12.1f %14.3g %10.2g %12.2g %12.0f\n", n, r.stats.steps, t,
-                static_cast<double>(r.stats.steps) / std::cbrt(static_cast<double>(n)),
+    const long n_made = static_cast<long>(r.packing.size());
+    made.push_back(static_cast<double>(n_made));
+    std::printf("%10ld %10ld %10.2f %12.1f %14.3g %10.2g %12.2g %12.0f\n", n_made, r.stats.steps, t,
+                static_cast<double>(r.stats.steps) / std::cbrt(static_cast<double>(n_made)),
                 r.stats.particle_steps_per_second, r.stats.ekin_over_epot, r.stats.force_balance_residual,
                 peak_rss_mb());
     std::fflush(stdout);
@@ -209,8 +230,8 @@ int main(int argc, char** argv) {
   if (i5 >= 0)
     std::printf("steps(1e5) = %.0f (goal <= 20000): %s\n", steps[i5], steps[i5] <= 20000 ? "met" : "NOT met");
   if (sizes.size() >= 2) {
-    const double expo = std::log(steps.back() / steps[0]) / std::log(static_cast<double>(sizes.back()) / sizes[0]);
-    std::printf("steps ~ N^%.2f from %ld to %ld (goal <= ~0.33): %s\n", expo, sizes[0], sizes.back(),
+    const double expo = std::log(steps.back() / steps[0]) / std::log(made.back() / made[0]);
+    std::printf("steps ~ N^%.2f from %.0f to %.0f (goal <= ~0.33): %s\n", expo, made[0], made.back(),
                 expo <= 0.4 ? "met" : "NOT met");
   }
 

@@ -43,13 +43,24 @@ Timestep timestep_for(const LawSpec& s, double r_min, double density, double dt_
   return t;
 }
 
-// N for a box of the given lengths (units of r_max) at ν: V ν / ((4/3) π <r³>), <r³> of radii
-// uniform in [r_min, r_max] = (r_max⁴ - r_min⁴) / (4 (r_max - r_min)).
-long particles_for_box(const DemOptions& o) {
+namespace {
+// (4/3) π <r³> of radii uniform in [r_min, r_max]: <r³> = (r_max⁴ - r_min⁴) / (4 (r_max - r_min)).
+double mean_sphere_volume(const DemOptions& o) {
   const double r1 = o.r_max, r0 = o.r_max / o.radius_ratio;
   const double r3 = o.radius_ratio == 1.0 ? r1 * r1 * r1 : (r1 * r1 * r1 * r1 - r0 * r0 * r0 * r0) / (4.0 * (r1 - r0));
+  return 4.0 / 3.0 * M_PI * r3;
+}
+}  // namespace
+
+long particles_for_box(const DemOptions& o) {
+  const double r1 = o.r_max;
   const double V = o.box[0] * o.box[1] * o.box[2] * r1 * r1 * r1;
-  return std::lround(o.volume_fraction * V / (4.0 / 3.0 * M_PI * r3));
+  return std::lround(o.volume_fraction * V / mean_sphere_volume(o));
+}
+
+double square_side_for(long n, double thickness, const DemOptions& o) {
+  const double r1 = o.r_max;
+  return std::sqrt(static_cast<double>(n) * mean_sphere_volume(o) / (o.volume_fraction * thickness * r1 * r1 * r1));
 }
 
 RunPlan plan_run(const DemOptions& given) {

@@ -89,6 +89,11 @@ inline constexpr double kLbfgsGrowthHold = 0.7;
 // 1: overlap 0.38 > r_min at step 2400 of 2500; 3750 steps still left ν = 0.70 at 0.35 > r_min).
 // Holding G in units of the largest pair's t_c keeps ratio 2 at today's numbers.
 long default_growth_steps(const DemOptions& opt);
+// N for a box of opt.box's lengths (units of r_max) at opt's ν and radii: V ν / ((4/3) π <r³>).
+long particles_for_box(const DemOptions& opt);
+// The side L (units of r_max) of a square wall such that an L × L × thickness box holds n
+// particles at opt's ν and radii (the inverse of particles_for_box, before its rounding).
+double square_side_for(long n, double thickness, const DemOptions& opt);
 
 // Rejects bad parameters with one message naming the option, before any work starts (throws
 // InputError), and resolves the law and the timestep.

@@ -240,7 +240,7 @@ TEST_CASE("An unstable timestep that is forced through stops with a numerical er
 }
 
 TEST_CASE("A start has its lattice vacancies at random: every lattice plane holds its share", "[unit]") {
-  // 120 x 120 x 12 r_max at ν = 0.68 (the main job's slab): N = 59 844 spheres on S lattice sites;
+  // 120 x 120 x 12 r_max at ν = 0.68: N = 59 844 spheres on S lattice sites;
   // and the cube of N = 20 000 on 28³ = 21 952 sites.
   // Filled in site order, the S - N vacancies all fell in the top layer's last rows, and the
   // relaxed slab kept a lateral density gradient (dem/initial_state.cc). Now the N sites are a
@@ -277,4 +277,26 @@ TEST_CASE("A start has its lattice vacancies at random: every lattice plane hold
       CHECK(std::abs(static_cast<double>(count) - m * q) <= 5 * sd);
     }
   }
+}
+
+TEST_CASE("A square slab side for N spheres gives N back from its box", "[unit]") {
+  // particles_for_box is N = round(ν V / ((4/3) π <r³>)) and square_side_for its inverse for an
+  // L × L × T box, so the round trip is exact up to that rounding. Closed form: the main job's
+  // 100 x 100 x 12 r_max slab at ν = 0.68, ratio 2, holds 0.68 · 1.2e5 / ((4/3) π 15/32) =
+  // 41 558.6 -> 41 559 spheres (<r³> = 15/32 r_max³), so its side from N is 100 within the
+  // rounding of N, a relative 0.5/(2 N).
+  DemOptions o;
+  o.volume_fraction = 0.68;
+  o.box = {100, 100, 12};
+  REQUIRE(particles_for_box(o) == 41559);
+  CHECK(std::abs(square_side_for(41559, 12, o) - 100.0) <= 100.0 * 0.5 / (2 * 41559.0));
+  for (double ratio : {1.0, 2.0, 3.0})
+    for (double t : {6.0, 12.0})
+      for (long n : {8000L, 100000L, 1000000L}) {
+        CAPTURE(ratio, t, n);
+        o.radius_ratio = ratio;
+        const double side = square_side_for(n, t, o);
+        o.box = {side, side, t};
+        CHECK(particles_for_box(o) == n);
+      }
 }
