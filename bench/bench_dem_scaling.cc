@@ -171,24 +171,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_dem_scaling: --sizes: every N must be >= 2\n");
       return 2;
     }
-  try {
-    DemOptions o;
-    o.relax = relax;
-    validate_options(o);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_dem_scaling: %s\n", e.what());
-    return 2;
-  }
-  const std::string scene = slab_thickness > 0 ? "periodic slab L x L x " + display(slab_thickness, 4) + " r_max" : "cube";
-  std::printf(
-      "# bench_dem_scaling: %s, ratio 2, nu = 0.68, LSD, growth + --relax %s, seed %llu, %d threads, load average "
-      "%.1f\n",
-      scene.c_str(), relax.c_str(), static_cast<unsigned long long>(seed), threads, load_average());
-  std::printf("%10s %10s %10s %12s %14s %10s %12s %12s\n", "N", "steps", "seconds", "steps/N^1/3", "part-steps/s",
-              "Ekin/Epot", "residual", "peak RSS MB");
-  std::vector<double> times, steps, made;  // made: the N each run had (a slab's follows from its box)
-  Packing last;
-  double dt_last = 0;
+  // Every size's scene, checked before any work starts (a thin slab's side must reach 7 r_max).
+  std::vector<DemOptions> scenes;
   for (long n : sizes) {
     DemOptions o;
     o.particles = n;
@@ -201,8 +185,34 @@ int main(int argc, char** argv) {
       o.periodic_xy = true;
       o.particles = 0;
     }
+    try {
+      validate_options(o);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_dem_scaling: N = %ld: %s\n", n, e.what());
+      return 2;
+    }
+    scenes.push_back(o);
+  }
+  const std::string scene = slab_thickness > 0 ? "periodic slab L x L x " + display(slab_thickness, 4) + " r_max" : "cube";
+  std::printf(
+      "# bench_dem_scaling: %s, ratio 2, nu = 0.68, LSD, growth + --relax %s, seed %llu, %d threads, load average "
+      "%.1f\n",
+      scene.c_str(), relax.c_str(), static_cast<unsigned long long>(seed), threads, load_average());
+  std::printf("%10s %10s %10s %12s %14s %10s %12s %12s\n", "N", "steps", "seconds", "steps/N^1/3", "part-steps/s",
+              "Ekin/Epot", "residual", "peak RSS MB");
+  std::vector<double> times, steps, made;  // made: the N each run had (a slab's follows from its box)
+  Packing last;
+  double dt_last = 0;
+  for (const DemOptions& o : scenes) {
     const double t0 = now_s();
-    const DemResult r = make_packing(o);
+    DemResult r;
+    try {
+      r = make_packing(o);
+    } catch (const std::exception& e) {  // a numerical failure: named, and no goal is read from a partial run
+      std::fprintf(stderr, "bench_dem_scaling: N = %ld: %s\n", sizes[static_cast<std::size_t>(&o - scenes.data())],
+                   e.what());
+      return 1;
+    }
     const double t = now_s() - t0;
     times.push_back(t);
     steps.push_back(static_cast<double>(r.stats.steps));
