@@ -1,6 +1,6 @@
 // Relaxation by L-BFGS on the elastic energy (`--relax lbfgs`): limited-memory BFGS (Nocedal,
-// Math. Comp. 35, 773 (1980); Liu & Nocedal, Math. Prog. 45, 503 (1989), two-loop recursion)
-// with a backtracking (Armijo) line search, until Ekin/Epot <= ε and the force-balance residual
+// Math. Comp. 35, 773 (1980); Liu & Nocedal, Math. Prog. 45, 503 (1989); H g in the compact form,
+// dem/lbfgs_history.h) with a backtracking (Armijo) line search, until Ekin/Epot <= ε and the force-balance residual
 // <= `residual`, the same criterion as FIRE's (dem/fire.h). A step is one force evaluation.
 //
 // Why L-BFGS beside FIRE: it has no velocity and so no restart that zeroes the motion of the whole
@@ -18,15 +18,20 @@
 // velocity it would be over one MD step, v = Δx/dt0. Ekin/Epot <= ε then bounds the last move;
 // since one iteration moves much further than one MD step, this is stricter than FIRE's Ekin.
 //
-// Every vector is kept by particle id (3 id + axis), not by slot: the neighbour list's rebuilds
-// re-sort the slots, the ids stay. Every dot product is a fixed-order sum over ids
-// (dem/thread_sums.h), so 1 and 2 threads give the same bytes.
+// Every vector is kept by particle, in the slot order of the start (3 k + axis for the particle
+// that was in slot k): the neighbour list's rebuilds re-sort the slots, and a particle's index
+// must stay. Why not by id, as before session 15: ids are in no spatial order, so every gather
+// and placement read and wrote memory at random (a tenth of the run at N = 10⁵); the slots move
+// little during a relaxation, so the start's order stays nearly the slots' order. Every dot
+// product is a fixed-order sum over that index (dem/thread_sums.h), so 1 and 2 threads give the
+// same bytes.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "dem/lbfgs_history.h"
 #include "dem/minimiser_static_check.h"
 #include "dem/run_control.h"
 
@@ -56,10 +61,18 @@ void relax_lbfgs(Run<Law>& run) {
   const auto& fy = engine.fy();
   const auto& fz = engine.fz();
   const auto& ids = engine.ids();
-  std::vector<double> x0(n3), g(n3), g_old(n3), d(n3), q(n3), alpha(m), rho(m);
-  std::vector<std::vector<double>> S(m, std::vector<double>(n3)), Y(m, std::vector<double>(n3));
-  int stored = 0, head = 0;  // ring of the last `stored` pairs (s, y); head: the next to write
-  double gamma = 0;          // H0 = gamma I from the newest pair (Nocedal & Wright eq. 7.20); 0: none yet
+  std::vector<double> x0(n3), g(n3), g_old(n3), q(n3);
+  // index[s]: the vectors' index of the particle now in slot s, renewed after each rebuild.
+  std::vector<int> start_index(n), index(n);
+  for (int s = 0; s < n; ++s) start_index[ids[s]] = s;
+  long indexed_at = -1;  // the rebuild count that index[] belongs to
+  auto renew_index = [&] {
+    if (engine.rebuilds() == indexed_at) return;
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (int s = 0; s < n; ++s) index[s] = start_index[ids[s]];
+    indexed_at = engine.rebuilds();
+  };
+  LbfgsHistory<m> history(n, engine.sums());  // the pairs (s, y) and H g (dem/lbfgs_history.h)
 
   auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
     return engine.sums().template sum<1>(n, [&](int i, double* acc) {
@@ -67,41 +80,29 @@ void relax_lbfgs(Run<Law>& run) {
       acc[0] += a[o] * b[o] + a[o + 1] * b[o + 1] + a[o + 2] * b[o + 2];
     })[0];
   };
-  auto axpy = [&](std::vector<double>& out, double a, const std::vector<double>& v) {
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (std::size_t o = 0; o < n3; ++o) out[o] += a * v[o];
-  };
-  // q = (q + c v) · scale, then the fixed-order sum w·q, in one pass.
-  auto axpy_dot = [&](double c, const std::vector<double>& v, double scale, const std::vector<double>& w) {
-    return engine.sums().template sum<1>(n, [&](int i, double* acc) {
-      const std::size_t o = 3 * static_cast<std::size_t>(i);
-      for (std::size_t a = o; a < o + 3; ++a) {
-        q[a] += c * v[a];
-        q[a] *= scale;
-      }
-      acc[0] += w[o] * q[o] + w[o + 1] * q[o + 1] + w[o + 2] * q[o + 2];
-    })[0];
-  };
-  // g = -F and x0 = the positions, by id.
+  // g = -F and x0 = the positions.
   auto gather = [&] {
+    renew_index();
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int s = 0; s < n; ++s) {
-      const std::size_t o = 3 * static_cast<std::size_t>(ids[s]);
+      const std::size_t o = 3 * static_cast<std::size_t>(index[s]);
       g[o] = -fx[s], g[o + 1] = -fy[s], g[o + 2] = -fz[s];
       x0[o] = x[s], x0[o + 1] = y[s], x0[o + 2] = z[s];
     }
   };
-  // Positions x0 + a d and velocities a d / dt0, then forces: one step.
-  auto place = [&](double a) {
+  // Positions x0 + c q and velocities c q / dt0, then forces: one step (c = a times the
+  // direction's scale, d = c q).
+  auto place = [&](double c) {
+    renew_index();
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (int s = 0; s < n; ++s) {
-      const std::size_t o = 3 * static_cast<std::size_t>(ids[s]);
-      x[s] = x0[o] + a * d[o];
-      y[s] = x0[o + 1] + a * d[o + 1];
-      z[s] = x0[o + 2] + a * d[o + 2];
-      vx[s] = a * d[o] / dt0;
-      vy[s] = a * d[o + 1] / dt0;
-      vz[s] = a * d[o + 2] / dt0;
+      const std::size_t o = 3 * static_cast<std::size_t>(index[s]);
+      x[s] = x0[o] + c * q[o];
+      y[s] = x0[o + 1] + c * q[o + 1];
+      z[s] = x0[o + 2] + c * q[o + 2];
+      vx[s] = c * q[o] / dt0;
+      vy[s] = c * q[o + 1] / dt0;
+      vz[s] = c * q[o + 2] / dt0;
     }
     engine.maybe_rebuild();
     engine.template compute_forces<false>();
@@ -124,41 +125,19 @@ void relax_lbfgs(Run<Law>& run) {
   double e = e_start;
   gather();
   int failed_searches = 0;
+  bool moved = false;  // the last iteration moved by c_step q: renew() forms its pair
+  double c_step = 0;
   for (long k = 1;; ++k) {
-    // q = H g by the two-loop recursion; the direction is d = -q.
-    // Each axpy is fused with the dot product that follows it (one pass over the vectors where
-    // there were two; the same operations on each element, so the same bytes): newest pair to
-    // oldest, alpha_j = rho_j s_j·q and q -= alpha_j y_j; then q *= gamma; then oldest to newest,
-    // q += (alpha_j - rho_j y_j·q) s_j.
-    if (stored == 0) {
-      steepest();
-    } else {
-      const int newest = (head - 1 + m) % m, oldest = (head - stored + m) % m;
-      double sq = engine.sums().template sum<1>(n, [&](int i, double* acc) {
-        const std::size_t o = 3 * static_cast<std::size_t>(i);
-        q[o] = g[o], q[o + 1] = g[o + 1], q[o + 2] = g[o + 2];
-        acc[0] += S[newest][o] * q[o] + S[newest][o + 1] * q[o + 1] + S[newest][o + 2] * q[o + 2];
-      })[0];
-      for (int t = 0; t + 1 < stored; ++t) {
-        const int j = (head - 1 - t + m) % m;
-        alpha[j] = rho[j] * sq;
-        sq = axpy_dot(-alpha[j], Y[j], 1.0, S[(head - 2 - t + m) % m]);
-      }
-      alpha[oldest] = rho[oldest] * sq;
-      double yq = axpy_dot(-alpha[oldest], Y[oldest], gamma, Y[oldest]);
-      for (int t = stored - 1; t > 0; --t) {
-        const int j = (head - 1 - t + m) % m;
-        yq = axpy_dot(alpha[j] - rho[j] * yq, S[j], 1.0, Y[(head - t + m) % m]);
-      }
-      axpy(q, alpha[newest] - rho[newest] * yq, S[newest]);
-    }
-    double gd = -dot(g, q);
-    if (!(gd < 0)) {  // not downhill (the pairs no longer describe the landscape): forget them
-      stored = 0;
+    // q = H g: the pass that takes the last move's pair and the dot products with g, then the
+    // compact form's pass (dem/lbfgs_history.h); steepest descent while no pair is kept.
+    history.renew(g, moved ? &q : nullptr, c_step, &g_old);
+    double gd = history.stored() > 0 ? -history.apply(g, q) : 0.0;
+    if (!(gd < 0)) {  // no pair, or not downhill (the pairs no longer describe the landscape): forget them
+      history.clear();
       steepest();
       gd = -dot(g, q);
     }
-    // d = -q, shortened so that no particle moves more than max_move.
+    // d = -shorten q, where shorten keeps every particle's move within max_move.
     double q2max = 0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : q2max)
     for (int i = 0; i < n; ++i) {
@@ -166,8 +145,6 @@ void relax_lbfgs(Run<Law>& run) {
       q2max = std::max(q2max, q[o] * q[o] + q[o + 1] * q[o + 1] + q[o + 2] * q[o + 2]);
     }
     const double shorten = q2max > max_move * max_move ? max_move / std::sqrt(q2max) : 1.0;
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (std::size_t o = 0; o < n3; ++o) d[o] = -shorten * q[o];
     gd *= shorten;
     // Backtracking line search. A rise within the energy's rounding (a sum of N terms; 1e-12 of
     // Epot is 100 times the rounding of N = 10^6 terms) is accepted: near the minimum, Armijo's
@@ -181,40 +158,25 @@ void relax_lbfgs(Run<Law>& run) {
     double a = 1.0;
     int halvings = 0;
     for (;;) {
-      place(a);
+      place(-a * shorten);
       if (engine.max_overlap() <= overlap_cap && engine.epot() <= e + c1 * a * gd + e_tol) break;
       if (++halvings > max_halvings) break;
       a *= 0.5;
       if (run.steps() >= opt.max_steps) run.fail_limit();
     }
-    if (halvings > max_halvings) {
+    moved = halvings <= max_halvings;
+    if (!moved) {
       place(0.0);  // back to x0
-      if (stored == 0 && ++failed_searches >= 2)
+      if (history.stored() == 0 && ++failed_searches >= 2)
         run.fail("L-BFGS: no lower energy along the steepest descent (line search failed twice)");
-      stored = 0;
+      history.clear();
     } else {
       failed_searches = 0;
+      c_step = -a * shorten;  // s = c_step q, formed by the next renew()
     }
-    // The new pair: s = a d, y = g_new - g_old (kept only where the curvature s·y is positive).
     g_old.swap(g);
     gather();
     e = engine.epot();
-    if (halvings <= max_halvings) {
-      std::vector<double>& s_new = S[head];
-      std::vector<double>& y_new = Y[head];
-#pragma omp parallel for num_threads(threads) schedule(static)
-      for (std::size_t o = 0; o < n3; ++o) {
-        s_new[o] = a * d[o];
-        y_new[o] = g[o] - g_old[o];
-      }
-      const double sy = dot(s_new, y_new), yy = dot(y_new, y_new);
-      if (sy > 0 && yy > 0) {
-        rho[head] = 1.0 / sy;
-        gamma = sy / yy;
-        head = (head + 1) % m;
-        stored = std::min(stored + 1, m);
-      }
-    }
     if (minimiser_reached_static(run, "relax-lbfgs", "L-BFGS", k, e_start)) return;
     if (run.steps() >= opt.max_steps) run.fail_limit();
   }

@@ -22,24 +22,33 @@ class ThreadSums {
   // body(i, acc) adds particle i's terms into acc[0..K); returns the K sums.
   template <int K, class Body>
   std::array<double, K> sum(int n, Body&& body) {
-    static_assert(K <= kStride);
+    return sum_ranges<K>(n, [&](int i0, int i1, double* out) {
+      double acc[K] = {};
+      for (int i = i0; i < i1; ++i) body(i, acc);
+      for (int q = 0; q < K; ++q) out[q] = acc[q];
+    });
+  }
+  // body(i0, i1, out) writes the K sums of the block of particles [i0, i1) into out[0..K), in an
+  // order of its own that depends on nothing but the block (sums it leaves alone are 0). Returns
+  // the K sums over the blocks, added in block order. Blocks start at multiples of kBlock.
+  template <int K, class Body>
+  std::array<double, K> sum_ranges(int n, Body&& body) {
+    constexpr int stride = (K + 7) / 8 * 8;  // whole 64-byte rows per block
     const int blocks = (n + kBlock - 1) / kBlock;
-    buf_.resize(static_cast<std::size_t>(std::max(blocks, 1)) * kStride);
+    buf_.resize(static_cast<std::size_t>(std::max(blocks, 1)) * stride);
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (int b = 0; b < blocks; ++b) {
-      double acc[K] = {};
-      for (int i = b * kBlock, e = std::min(n, (b + 1) * kBlock); i < e; ++i) body(i, acc);
-      double* out = &buf_[static_cast<std::size_t>(b) * kStride];
-      for (int q = 0; q < K; ++q) out[q] = acc[q];
+      double* out = &buf_[static_cast<std::size_t>(b) * stride];
+      std::fill_n(out, K, 0.0);
+      body(b * kBlock, std::min(n, (b + 1) * kBlock), out);
     }
     std::array<double, K> s{};
     for (int b = 0; b < blocks; ++b)
-      for (int q = 0; q < K; ++q) s[q] += buf_[static_cast<std::size_t>(b) * kStride + q];
+      for (int q = 0; q < K; ++q) s[q] += buf_[static_cast<std::size_t>(b) * stride + q];
     return s;
   }
 
  private:
-  static constexpr int kStride = 8;    // at most 8 sums per call; a 64-byte row per block
   static constexpr int kBlock = 2048;  // slots per block: a fixed constant, never the thread count
   int threads_;
   std::vector<double> buf_;

@@ -1,0 +1,189 @@
+// The limited-memory inverse Hessian of L-BFGS (dem/lbfgs.h), kept as its last m pairs
+// (s_i, y_i) and applied in the compact form of Byrd, Nocedal & Schnabel (Math. Prog. 63, 129
+// (1994), eq. 3.1 with H0 = γI):
+//
+//   H g = γ g + S p − γ Y u,   u = R⁻¹ Sᵀg,   p = R⁻ᵀ ((D + γ YᵀY) u − γ Yᵀg),
+//
+// with the pairs in age order, R_ij = s_i·y_j (i <= j), D = diag(s_i·y_i) and γ = s·y / y·y of
+// the newest pair (Nocedal & Wright eq. 7.20). In exact arithmetic this is the two-loop
+// recursion's H g, and tests/test_dem_lbfgs_history.cc checks it against the dense BFGS update.
+//
+// Why the compact form rather than the two-loop recursion: at N >= 10⁵ the 2m history vectors do
+// not fit in any cache, and the recursion streams them 2m times, each pass also reading and
+// writing q (about 4m vectors of 3N doubles from memory per iteration, 64 at m = 8). The
+// compact form needs two passes over the history. The first takes the new pair, writing s and y,
+// and forms every dot product it needs: Sᵀg, Yᵀg, and the new column of R and of YᵀY (s_i·y and
+// y_i·y, computed, not differenced). The second forms H g, and g·(H g) beside it. That is about
+// 2m + 8 vectors per iteration, 24 at m = 8. Before it, L-BFGS ran at 1.0·10⁷ particle-steps/s on
+// the 10⁵ slab, against 3·10⁷ for MD on the same forces; perf put a quarter of its time in the
+// recursion (dem/NOTES.md, session 15).
+//
+// Vectors are indexed as the caller's are (3 id + axis). Every dot product is a fixed-order sum
+// (dem/thread_sums.h, in blocks of particles, each block in four interleaved lanes), so 1 and 2
+// threads give the same bytes.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "dem/thread_sums.h"
+
+namespace granforce::dem {
+
+// f(o, lane) for o in [o0, o1), lane = (o − o0) mod 4, unrolled by four so that each lane's sum
+// is its own register chain (o0 is a multiple of 4: blocks start at multiples of kBlock slots).
+template <class F>
+inline void for_lanes(std::size_t o0, std::size_t o1, F&& f) {
+  std::size_t o = o0;
+  for (; o + 4 <= o1; o += 4) f(o, 0), f(o + 1, 1), f(o + 2, 2), f(o + 3, 3);
+  for (; o < o1; ++o) f(o, static_cast<int>((o - o0) & 3));
+}
+
+template <int M>
+class LbfgsHistory {
+ public:
+  static constexpr int kPairs = M;
+  LbfgsHistory(int particles, ThreadSums& sums)
+      : n_(particles), n3_(3 * static_cast<std::size_t>(particles)), sums_(sums) {
+    for (auto& v : s_) v.assign(n3_, 0.0);
+    for (auto& v : y_) v.assign(n3_, 0.0);
+  }
+  int stored() const { return stored_; }
+  double gamma() const { return gamma_; }
+  // Forget every pair (the direction was not downhill, or the line search failed).
+  void clear() { stored_ = 0; }
+
+  // The pass over the history at a new gradient g. With `step` (the move just made, s = c · step,
+  // and the gradient before it, g_old), the pair (s, y = g − g_old) is formed and kept where its
+  // curvature s·y and y·y are positive (the oldest pair makes room); returns whether it was kept.
+  // Without `step`, only the dot products with g are renewed. Either way apply() may follow.
+  bool renew(const std::vector<double>& g, const std::vector<double>* step, double c,
+             const std::vector<double>* g_old) {
+    const int old = stored_;
+    std::array<const double*, M> so{}, yo{};
+    for (int a = 0; a < old; ++a) so[a] = s_[slot(a)].data(), yo[a] = y_[slot(a)].data();
+    const int spare = slot_free();
+    double* sn = s_[spare].data();
+    double* yn = y_[spare].data();
+    const bool pair = step != nullptr;
+    const double* dir = pair ? step->data() : nullptr;
+    const double* gp = pair ? g_old->data() : nullptr;
+    const double* gv = g.data();
+    // acc: [4a, 4a+1, 4a+2, 4a+3] = s_a·g, y_a·g, s_a·y, y_a·y for the old pairs a; then the new
+    // pair's s·g, y·g, s·y, y·y.
+    constexpr int K = 4 * M + 4;
+    const auto acc = sums_.template sum_ranges<K>(n_, [&](int i0, int i1, double* out) {
+      const std::size_t o0 = 3 * static_cast<std::size_t>(i0), o1 = 3 * static_cast<std::size_t>(i1);
+      if (pair) {
+        double l[4][4] = {};
+        for_lanes(o0, o1, [&](std::size_t o, int t) {
+          const double s = c * dir[o], y = gv[o] - gp[o];
+          sn[o] = s, yn[o] = y;
+          l[t][0] += s * gv[o], l[t][1] += y * gv[o], l[t][2] += s * y, l[t][3] += y * y;
+        });
+        for (int t = 0; t < 4; ++t) out[4 * M + t] = (l[0][t] + l[1][t]) + (l[2][t] + l[3][t]);
+      }
+      for (int a = 0; a < old; ++a) {
+        const double* sa = so[a];
+        const double* ya = yo[a];
+        double l[4][4] = {};
+        if (pair) {
+          for_lanes(o0, o1, [&](std::size_t o, int t) {
+            l[t][0] += sa[o] * gv[o], l[t][1] += ya[o] * gv[o], l[t][2] += sa[o] * yn[o], l[t][3] += ya[o] * yn[o];
+          });
+        } else {
+          for_lanes(o0, o1, [&](std::size_t o, int t) { l[t][0] += sa[o] * gv[o], l[t][1] += ya[o] * gv[o]; });
+        }
+        for (int t = 0; t < 4; ++t) out[4 * a + t] = (l[0][t] + l[1][t]) + (l[2][t] + l[3][t]);
+      }
+    });
+    for (int a = 0; a < old; ++a) sg_[slot(a)] = acc[4 * a], yg_[slot(a)] = acc[4 * a + 1];
+    if (!pair) return false;
+    const double sg = acc[4 * M], yg = acc[4 * M + 1], sy = acc[4 * M + 2], yy = acc[4 * M + 3];
+    if (!(sy > 0 && yy > 0)) return false;
+    for (int a = 0; a < old; ++a) {
+      const int j = slot(a);
+      sy_[j][spare] = acc[4 * a + 2];
+      yy_[j][spare] = yy_[spare][j] = acc[4 * a + 3];
+    }
+    sy_[spare][spare] = sy;
+    yy_[spare][spare] = yy;
+    sg_[spare] = sg;
+    yg_[spare] = yg;
+    gamma_ = sy / yy;
+    if (stored_ == M) {  // the oldest pair's slot becomes the spare
+      first_ = (first_ + 1) % (M + 1);
+      --stored_;
+    }
+    order_[(first_ + stored_) % (M + 1)] = spare;
+    ++stored_;
+    return true;
+  }
+
+  // q = H g from the pairs and the dot products of the last renew(g) (stored() > 0); returns g·q,
+  // or NaN when the small triangular systems break down (the caller then forgets the pairs).
+  double apply(const std::vector<double>& g, std::vector<double>& q) const {
+    const int k = stored_;
+    std::array<double, M> u{}, p{};
+    // u = R⁻¹ a (back substitution), a_i = s_i·g.
+    for (int i = k - 1; i >= 0; --i) {
+      double v = sg_[slot(i)];
+      for (int j = i + 1; j < k; ++j) v -= sy_[slot(i)][slot(j)] * u[j];
+      u[i] = v / sy_[slot(i)][slot(i)];
+    }
+    // w = (D + γ YᵀY) u − γ b, then p = R⁻ᵀ w (forward substitution).
+    for (int i = 0; i < k; ++i) {
+      double w = sy_[slot(i)][slot(i)] * u[i] - gamma_ * yg_[slot(i)];
+      for (int j = 0; j < k; ++j) w += gamma_ * yy_[slot(i)][slot(j)] * u[j];
+      for (int j = 0; j < i; ++j) w -= sy_[slot(j)][slot(i)] * p[j];
+      p[i] = w / sy_[slot(i)][slot(i)];
+    }
+    std::array<const double*, M> so{}, yo{};
+    std::array<double, M> cs{}, cy{};
+    for (int a = 0; a < k; ++a) {
+      so[a] = s_[slot(a)].data(), yo[a] = y_[slot(a)].data();
+      cs[a] = p[a], cy[a] = -gamma_ * u[a];
+      if (!std::isfinite(cs[a]) || !std::isfinite(cy[a])) return std::numeric_limits<double>::quiet_NaN();
+    }
+    const double* gv = g.data();
+    double* qv = q.data();
+    const double gm = gamma_;
+    return sums_.template sum_ranges<1>(n_, [&](int i0, int i1, double* out) {
+      const std::size_t o0 = 3 * static_cast<std::size_t>(i0), o1 = 3 * static_cast<std::size_t>(i1);
+      for (std::size_t o = o0; o < o1; ++o) qv[o] = gm * gv[o];
+      for (int a = 0; a < k; ++a) {
+        const double *sa = so[a], *ya = yo[a];
+        const double ca = cs[a], da = cy[a];
+        for (std::size_t o = o0; o < o1; ++o) qv[o] += ca * sa[o] + da * ya[o];
+      }
+      double l[4] = {};
+      for_lanes(o0, o1, [&](std::size_t o, int t) { l[t] += gv[o] * qv[o]; });
+      out[0] = (l[0] + l[1]) + (l[2] + l[3]);
+    })[0];
+  }
+
+ private:
+  int slot(int age) const { return order_[(first_ + age) % (M + 1)]; }  // age 0: the oldest
+  int slot_free() const {
+    bool used[M + 1] = {};
+    for (int a = 0; a < stored_; ++a) used[slot(a)] = true;
+    int f = 0;
+    while (used[f]) ++f;
+    return f;
+  }
+
+  int n_;
+  std::size_t n3_;
+  ThreadSums& sums_;
+  std::array<std::vector<double>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
+  std::array<int, M + 1> order_{};                // ring of slots, oldest first from first_
+  int first_ = 0, stored_ = 0;
+  double gamma_ = 0;
+  std::array<std::array<double, M + 1>, M + 1> sy_{}, yy_{};  // by slot: s_i·y_j (i older or equal), y_i·y_j
+  std::array<double, M + 1> sg_{}, yg_{};                     // by slot: s_i·g, y_i·g at the last renew
+};
+
+}  // namespace granforce::dem
