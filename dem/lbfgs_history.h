@@ -10,13 +10,19 @@
 //
 // Why the compact form rather than the two-loop recursion: at N >= 10⁵ the 2m history vectors do
 // not fit in any cache, and the recursion streams them 2m times, each pass also reading and
-// writing q (about 4m vectors of 3N doubles from memory per iteration, 64 at m = 8). The
-// compact form needs two passes over the history. The first takes the new pair, writing s and y,
-// and forms every dot product it needs: Sᵀg, Yᵀg, and the new column of R and of YᵀY (s_i·y and
-// y_i·y, computed, not differenced). The second forms H g, and g·(H g) beside it. That is about
-// 2m + 8 vectors per iteration, 24 at m = 8. Before it, L-BFGS ran at 1.0·10⁷ particle-steps/s on
-// the 10⁵ slab, against 3·10⁷ for MD on the same forces; perf put a quarter of its time in the
-// recursion (dem/NOTES.md, session 15).
+// writing q: 8m = 64 vectors of 3N doubles from memory per iteration at m = 8. The compact form
+// needs two passes over the history. The first takes the new pair, writing s and y, and forms
+// every dot product it needs: Sᵀg, Yᵀg, and the new column of R and of YᵀY (s_i·y and y_i·y,
+// computed, not differenced). The second forms H g, and g·(H g) beside it. Before it, L-BFGS ran
+// at 1.0·10⁷ particle-steps/s on the 10⁵ slab, against 3·10⁷ for MD on the same forces; perf put
+// a quarter of its time in the recursion (dem/NOTES.md, session 15).
+//
+// Why the pairs are stored as float: they only shape the direction. Rounding s and y to float
+// (6·10⁻⁸ relative) makes H the exact BFGS matrix of the rounded pairs, since every dot product
+// of a pair is taken from its stored values and its curvature is checked on them; the step, the
+// gradient, the energy and the static criterion stay double, and a direction that is not downhill
+// is caught by the caller as before. It halves the history's traffic, to about 2m + 6 = 22 such
+// vectors per iteration (39 in double), and its memory (216 MB at N = 10⁶, m = 8).
 //
 // Vectors are indexed as the caller's are (3 id + axis). Every dot product is a fixed-order sum
 // (dem/thread_sums.h, in blocks of particles, each block in four interleaved lanes), so 1 and 2
@@ -48,8 +54,8 @@ class LbfgsHistory {
   static constexpr int kPairs = M;
   LbfgsHistory(int particles, ThreadSums& sums)
       : n_(particles), n3_(3 * static_cast<std::size_t>(particles)), sums_(sums) {
-    for (auto& v : s_) v.assign(n3_, 0.0);
-    for (auto& v : y_) v.assign(n3_, 0.0);
+    for (auto& v : s_) v.assign(n3_, 0.0f);
+    for (auto& v : y_) v.assign(n3_, 0.0f);
   }
   int stored() const { return stored_; }
   double gamma() const { return gamma_; }
@@ -63,11 +69,11 @@ class LbfgsHistory {
   bool renew(const std::vector<double>& g, const std::vector<double>* step, double c,
              const std::vector<double>* g_old) {
     const int old = stored_;
-    std::array<const double*, M> so{}, yo{};
+    std::array<const float*, M> so{}, yo{};
     for (int a = 0; a < old; ++a) so[a] = s_[slot(a)].data(), yo[a] = y_[slot(a)].data();
     const int spare = slot_free();
-    double* sn = s_[spare].data();
-    double* yn = y_[spare].data();
+    float* sn = s_[spare].data();
+    float* yn = y_[spare].data();
     const bool pair = step != nullptr;
     const double* dir = pair ? step->data() : nullptr;
     const double* gp = pair ? g_old->data() : nullptr;
@@ -78,26 +84,31 @@ class LbfgsHistory {
     const auto acc = sums_.template sum_ranges<K>(n_, [&](int i0, int i1, double* out) {
       const std::size_t o0 = 3 * static_cast<std::size_t>(i0), o1 = 3 * static_cast<std::size_t>(i1);
       if (pair) {
-        double l[4][4] = {};
+        double l[4][4] = {};  // [sum][lane]
         for_lanes(o0, o1, [&](std::size_t o, int t) {
-          const double s = c * dir[o], y = gv[o] - gp[o];
-          sn[o] = s, yn[o] = y;
-          l[t][0] += s * gv[o], l[t][1] += y * gv[o], l[t][2] += s * y, l[t][3] += y * y;
+          sn[o] = static_cast<float>(c * dir[o]);
+          yn[o] = static_cast<float>(gv[o] - gp[o]);
+          const double s = sn[o], y = yn[o];  // the stored pair's own dot products
+          l[0][t] += s * gv[o], l[1][t] += y * gv[o], l[2][t] += s * y, l[3][t] += y * y;
         });
-        for (int t = 0; t < 4; ++t) out[4 * M + t] = (l[0][t] + l[1][t]) + (l[2][t] + l[3][t]);
+        for (int q = 0; q < 4; ++q) out[4 * M + q] = (l[q][0] + l[q][1]) + (l[q][2] + l[q][3]);
       }
       for (int a = 0; a < old; ++a) {
-        const double* sa = so[a];
-        const double* ya = yo[a];
-        double l[4][4] = {};
+        const float* sa = so[a];
+        const float* ya = yo[a];
+        double l[4][4] = {};  // [sum][lane]
         if (pair) {
           for_lanes(o0, o1, [&](std::size_t o, int t) {
-            l[t][0] += sa[o] * gv[o], l[t][1] += ya[o] * gv[o], l[t][2] += sa[o] * yn[o], l[t][3] += ya[o] * yn[o];
+            const double sv = sa[o], yv = ya[o], yw = yn[o];
+            l[0][t] += sv * gv[o], l[1][t] += yv * gv[o], l[2][t] += sv * yw, l[3][t] += yv * yw;
           });
         } else {
-          for_lanes(o0, o1, [&](std::size_t o, int t) { l[t][0] += sa[o] * gv[o], l[t][1] += ya[o] * gv[o]; });
+          for_lanes(o0, o1, [&](std::size_t o, int t) {
+            const double sv = sa[o], yv = ya[o];
+            l[0][t] += sv * gv[o], l[1][t] += yv * gv[o];
+          });
         }
-        for (int t = 0; t < 4; ++t) out[4 * a + t] = (l[0][t] + l[1][t]) + (l[2][t] + l[3][t]);
+        for (int q = 0; q < 4; ++q) out[4 * a + q] = (l[q][0] + l[q][1]) + (l[q][2] + l[q][3]);
       }
     });
     for (int a = 0; a < old; ++a) sg_[slot(a)] = acc[4 * a], yg_[slot(a)] = acc[4 * a + 1];
@@ -141,7 +152,7 @@ class LbfgsHistory {
       for (int j = 0; j < i; ++j) w -= sy_[slot(j)][slot(i)] * p[j];
       p[i] = w / sy_[slot(i)][slot(i)];
     }
-    std::array<const double*, M> so{}, yo{};
+    std::array<const float*, M> so{}, yo{};
     std::array<double, M> cs{}, cy{};
     for (int a = 0; a < k; ++a) {
       so[a] = s_[slot(a)].data(), yo[a] = y_[slot(a)].data();
@@ -155,9 +166,9 @@ class LbfgsHistory {
       const std::size_t o0 = 3 * static_cast<std::size_t>(i0), o1 = 3 * static_cast<std::size_t>(i1);
       for (std::size_t o = o0; o < o1; ++o) qv[o] = gm * gv[o];
       for (int a = 0; a < k; ++a) {
-        const double *sa = so[a], *ya = yo[a];
+        const float *sa = so[a], *ya = yo[a];
         const double ca = cs[a], da = cy[a];
-        for (std::size_t o = o0; o < o1; ++o) qv[o] += ca * sa[o] + da * ya[o];
+        for (std::size_t o = o0; o < o1; ++o) qv[o] += ca * static_cast<double>(sa[o]) + da * static_cast<double>(ya[o]);
       }
       double l[4] = {};
       for_lanes(o0, o1, [&](std::size_t o, int t) { l[t] += gv[o] * qv[o]; });
@@ -178,7 +189,7 @@ class LbfgsHistory {
   int n_;
   std::size_t n3_;
   ThreadSums& sums_;
-  std::array<std::vector<double>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
+  std::array<std::vector<float>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
   std::array<int, M + 1> order_{};                // ring of slots, oldest first from first_
   int first_ = 0, stored_ = 0;
   double gamma_ = 0;
