@@ -17,16 +17,16 @@
 // at 1.0·10⁷ particle-steps/s on the 10⁵ slab, against 3·10⁷ for MD on the same forces; perf put
 // a quarter of its time in the recursion (dem/NOTES.md, session 15).
 //
-// Why the pairs are stored as float: they only shape the direction. Rounding s and y to float
-// (6·10⁻⁸ relative) makes H the exact BFGS matrix of the rounded pairs, since every dot product
-// of a pair is taken from its stored values and its curvature is checked on them; the step, the
-// gradient, the energy and the static criterion stay double, and a direction that is not downhill
-// is caught by the caller as before. It halves the history's traffic, to about 2m + 6 = 22 such
-// vectors per iteration (39 in double), and its memory (216 MB at N = 10⁶, m = 8).
+// Why the pairs stay double (float was tried, session 15): float halves the history's traffic
+// (to about 22 vectors per iteration, from 39) and gave 1.45 against 1.28·10⁷ particle-steps/s
+// on the 10⁵ slab, but took more steps: over seeds 1–8 at N = 8000, 6573 against 5120 on the cube
+// and 6703 against 6017 on the slab. Our reading, not tested further: rounding y element by
+// element adds noise of about 6·10⁻⁸ |y| in every direction, and so buries the curvature of the
+// modes softer than that fraction of the stiffest, the soft modes in which the creep moves.
 //
-// Vectors are indexed as the caller's are (3 id + axis). Every dot product is a fixed-order sum
-// (dem/thread_sums.h, in blocks of particles, each block in four interleaved lanes), so 1 and 2
-// threads give the same bytes.
+// Vectors are indexed as the caller's are (3 k + axis for the particle k of dem/lbfgs.h). Every
+// dot product is a fixed-order sum (dem/thread_sums.h, in blocks of particles, each block in four
+// interleaved lanes), so 1 and 2 threads give the same bytes.
 #pragma once
 
 #include <array>
@@ -54,8 +54,8 @@ class LbfgsHistory {
   static constexpr int kPairs = M;
   LbfgsHistory(int particles, ThreadSums& sums)
       : n_(particles), n3_(3 * static_cast<std::size_t>(particles)), sums_(sums) {
-    for (auto& v : s_) v.assign(n3_, 0.0f);
-    for (auto& v : y_) v.assign(n3_, 0.0f);
+    for (auto& v : s_) v.assign(n3_, 0.0);
+    for (auto& v : y_) v.assign(n3_, 0.0);
   }
   int stored() const { return stored_; }
   double gamma() const { return gamma_; }
@@ -69,11 +69,11 @@ class LbfgsHistory {
   bool renew(const std::vector<double>& g, const std::vector<double>* step, double c,
              const std::vector<double>* g_old) {
     const int old = stored_;
-    std::array<const float*, M> so{}, yo{};
+    std::array<const double*, M> so{}, yo{};
     for (int a = 0; a < old; ++a) so[a] = s_[slot(a)].data(), yo[a] = y_[slot(a)].data();
     const int spare = slot_free();
-    float* sn = s_[spare].data();
-    float* yn = y_[spare].data();
+    double* sn = s_[spare].data();
+    double* yn = y_[spare].data();
     const bool pair = step != nullptr;
     const double* dir = pair ? step->data() : nullptr;
     const double* gp = pair ? g_old->data() : nullptr;
@@ -86,16 +86,15 @@ class LbfgsHistory {
       if (pair) {
         double l[4][4] = {};  // [sum][lane]
         for_lanes(o0, o1, [&](std::size_t o, int t) {
-          sn[o] = static_cast<float>(c * dir[o]);
-          yn[o] = static_cast<float>(gv[o] - gp[o]);
-          const double s = sn[o], y = yn[o];  // the stored pair's own dot products
+          const double s = c * dir[o], y = gv[o] - gp[o];
+          sn[o] = s, yn[o] = y;
           l[0][t] += s * gv[o], l[1][t] += y * gv[o], l[2][t] += s * y, l[3][t] += y * y;
         });
         for (int q = 0; q < 4; ++q) out[4 * M + q] = (l[q][0] + l[q][1]) + (l[q][2] + l[q][3]);
       }
       for (int a = 0; a < old; ++a) {
-        const float* sa = so[a];
-        const float* ya = yo[a];
+        const double* sa = so[a];
+        const double* ya = yo[a];
         double l[4][4] = {};  // [sum][lane]
         if (pair) {
           for_lanes(o0, o1, [&](std::size_t o, int t) {
@@ -152,7 +151,7 @@ class LbfgsHistory {
       for (int j = 0; j < i; ++j) w -= sy_[slot(j)][slot(i)] * p[j];
       p[i] = w / sy_[slot(i)][slot(i)];
     }
-    std::array<const float*, M> so{}, yo{};
+    std::array<const double*, M> so{}, yo{};
     std::array<double, M> cs{}, cy{};
     for (int a = 0; a < k; ++a) {
       so[a] = s_[slot(a)].data(), yo[a] = y_[slot(a)].data();
@@ -166,9 +165,9 @@ class LbfgsHistory {
       const std::size_t o0 = 3 * static_cast<std::size_t>(i0), o1 = 3 * static_cast<std::size_t>(i1);
       for (std::size_t o = o0; o < o1; ++o) qv[o] = gm * gv[o];
       for (int a = 0; a < k; ++a) {
-        const float *sa = so[a], *ya = yo[a];
+        const double *sa = so[a], *ya = yo[a];
         const double ca = cs[a], da = cy[a];
-        for (std::size_t o = o0; o < o1; ++o) qv[o] += ca * static_cast<double>(sa[o]) + da * static_cast<double>(ya[o]);
+        for (std::size_t o = o0; o < o1; ++o) qv[o] += ca * sa[o] + da * ya[o];
       }
       double l[4] = {};
       for_lanes(o0, o1, [&](std::size_t o, int t) { l[t] += gv[o] * qv[o]; });
@@ -189,7 +188,7 @@ class LbfgsHistory {
   int n_;
   std::size_t n3_;
   ThreadSums& sums_;
-  std::array<std::vector<float>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
+  std::array<std::vector<double>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
   std::array<int, M + 1> order_{};                // ring of slots, oldest first from first_
   int first_ = 0, stored_ = 0;
   double gamma_ = 0;

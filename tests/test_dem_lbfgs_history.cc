@@ -5,9 +5,6 @@
 // the eviction of the oldest pair, a refused pair of negative curvature, and identical bytes for
 // 1 and 2 threads.
 //
-// The history stores its pairs as float, so every pair given here is float-representable (rounded
-// first, then the references are computed from the rounded pairs in double).
-//
 // Tolerance: every check is an identity in exact arithmetic. The pairs are y = A s with A
 // symmetric positive definite of condition number <= 3 (dense case) or diagonal in [1, 3], so the
 // pairs' curvatures are well scaled and the rounding of H g is a few hundred ε of |H g| (k <= 8
@@ -46,10 +43,6 @@ Vec random_vec(std::size_t n, std::mt19937_64& rng) {
   return v;
 }
 
-Vec rounded(Vec v) {  // to the float the history stores
-  for (auto& x : v) x = static_cast<float>(x);
-  return v;
-}
 
 // Feeds the pair (s, y) through renew() as the caller does: the move s = 1 · s, at a gradient g
 // with g_old = g - y.
@@ -98,9 +91,8 @@ TEST_CASE("L-BFGS history: the compact H g equals the dense BFGS update on 9 dim
   LbfgsHistory<4> h(n, sums);
   std::vector<Vec> S, Y;
   for (int k = 0; k < 4; ++k) {
-    Vec s = rounded(random_vec(d, rng)), y(d);
+    Vec s = random_vec(d, rng), y(d);
     Eigen::Map<Eigen::VectorXd>(y.data(), d) = A * Eigen::Map<Eigen::VectorXd>(s.data(), d);
-    y = rounded(y);
     REQUIRE(push(h, random_vec(d, rng), s, y));
     S.push_back(s), Y.push_back(y);
   }
@@ -138,7 +130,7 @@ TEST_CASE("L-BFGS history: secant equation, the gamma limit, eviction and a refu
   LbfgsHistory<8> h(n, sums);
   std::vector<Vec> S, Y;
   for (int k = 0; k < 11; ++k) {  // 11 pairs into 8 slots: the 3 oldest are evicted
-    const Vec s = rounded(random_vec(d, rng)), y = rounded(apply_a(s));
+    const Vec s = random_vec(d, rng), y = apply_a(s);
     REQUIRE(push(h, random_vec(d, rng), s, y));
     S.push_back(s), Y.push_back(y);
     CHECK(h.stored() == std::min(k + 1, 8));
@@ -151,7 +143,7 @@ TEST_CASE("L-BFGS history: secant equation, the gamma limit, eviction and a refu
   CHECK(rel_diff(product(h, Y.back()), S.back()) < 1e-10);
 
   SECTION("a pair of negative curvature is refused and changes nothing") {
-    Vec s = rounded(random_vec(d, rng)), y = rounded(apply_a(s));
+    Vec s = random_vec(d, rng), y = apply_a(s);
     for (auto& v : y) v = -v;
     CHECK_FALSE(push(h, g, s, y));
     CHECK(h.stored() == 8);
