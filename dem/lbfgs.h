@@ -1,7 +1,8 @@
 // Relaxation by L-BFGS on the elastic energy (`--relax lbfgs`): limited-memory BFGS (Nocedal,
 // Math. Comp. 35, 773 (1980); Liu & Nocedal, Math. Prog. 45, 503 (1989); H g in the compact form,
-// dem/lbfgs_history.h) with a backtracking (Armijo) line search, until Ekin/Epot <= ε and the force-balance residual
-// <= `residual`, the same criterion as FIRE's (dem/fire.h). A step is one force evaluation.
+// dem/lbfgs_history.h) with a backtracking (Armijo) line search, until Ekin/Epot <= ε and the
+// force-balance residual <= `residual`, the same criterion as FIRE's (dem/fire.h). A step is one
+// force evaluation.
 //
 // Why L-BFGS beside FIRE: it has no velocity and so no restart that zeroes the motion of the whole
 // box when one region overshoots; the step length comes from the curvature of the last m moves.
