@@ -51,11 +51,10 @@ inline void for_lanes(std::size_t o0, std::size_t o1, F&& f) {
 template <int M>
 class LbfgsHistory {
  public:
-  static constexpr int kPairs = M;
-  LbfgsHistory(int particles, ThreadSums& sums)
-      : n_(particles), n3_(3 * static_cast<std::size_t>(particles)), sums_(sums) {
-    for (auto& v : s_) v.assign(n3_, 0.0);
-    for (auto& v : y_) v.assign(n3_, 0.0);
+  LbfgsHistory(int particles, ThreadSums& sums) : n_(particles), sums_(sums) {
+    const std::size_t n3 = 3 * static_cast<std::size_t>(particles);
+    for (auto& v : s_) v.assign(n3, 0.0);
+    for (auto& v : y_) v.assign(n3, 0.0);
   }
   int stored() const { return stored_; }
   double gamma() const { return gamma_; }
@@ -186,7 +185,6 @@ class LbfgsHistory {
   }
 
   int n_;
-  std::size_t n3_;
   ThreadSums& sums_;
   std::array<std::vector<double>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
   std::array<int, M + 1> order_{};                // ring of slots, oldest first from first_
