@@ -10,19 +10,20 @@
 //
 // Why the compact form rather than the two-loop recursion: at N >= 10⁵ the 2m history vectors do
 // not fit in any cache, and the recursion streams them 2m times, each pass also reading and
-// writing q: 8m = 64 vectors of 3N doubles from memory per iteration at m = 8. The compact form
-// needs two passes over the history. The first takes the new pair, writing s and y, and forms
-// every dot product it needs: Sᵀg, Yᵀg, and the new column of R and of YᵀY (s_i·y and y_i·y,
+// writing q: 8m = 64 vectors of 3N doubles from memory per iteration at m = 8 (counted from the
+// code, not measured). The compact form needs two passes over the history. The first takes the
+// new pair, writing s and y, and forms every dot product it needs: Sᵀg, Yᵀg, and the new column of R and of YᵀY (s_i·y and y_i·y,
 // computed, not differenced). The second forms H g, and g·(H g) beside it. Before it, L-BFGS ran
 // at 1.0·10⁷ particle-steps/s on the 10⁵ slab, against 3·10⁷ for MD on the same forces; perf put
 // a quarter of its time in the recursion (dem/NOTES.md, session 15).
 //
 // Why the pairs stay double (float was tried, session 15): float halves the history's traffic
-// (to about 22 vectors per iteration, from 39) and gave 1.45 against 1.28·10⁷ particle-steps/s
-// on the 10⁵ slab, but took more steps: over seeds 1–8 at N = 8000, 6573 against 5120 on the cube
-// and 6703 against 6017 on the slab. Our reading, not tested further: rounding y element by
-// element adds noise of about 6·10⁻⁸ |y| in every direction, and so buries the curvature of the
-// modes softer than that fraction of the stiffest, the soft modes in which the creep moves.
+// (to about 22 vectors per iteration, from 39, both counted) and gave 1.45 against 1.28·10⁷
+// particle-steps/s on the 10⁵ slab, but took more steps: over seeds 1–8 at N = 8000, 6573
+// against 5120 on the cube and 6703 against 6017 on the slab. Our reading, not tested further:
+// rounding y element by element adds noise of about 6·10⁻⁸ |y| in every direction, and so buries
+// the curvature of the modes softer than that fraction of the stiffest, the soft modes in which
+// the creep moves.
 //
 // Vectors are indexed as the caller's are (3 k + axis for the particle k of dem/lbfgs.h). Every
 // dot product is a fixed-order sum (dem/thread_sums.h, in blocks of particles, each block in four

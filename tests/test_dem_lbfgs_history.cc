@@ -10,6 +10,11 @@
 // pairs' curvatures are well scaled and the rounding of H g is a few hundred ε of |H g| (k <= 8
 // pairs, sums of up to 3·10⁴ terms). 1e-10 relative leaves a margin of 10⁴ and cannot fail by
 // rounding; a wrong term in R, D or YᵀY moves H g by O(1) relative.
+// Two checks are tighter. g·(H g) against a plain sum: 1e-12, since H is positive definite and
+// well conditioned, so Σ|g_i (Hg)_i| is within a small factor of g·Hg and the rounding of either
+// sum is below 1e-13 relative. The refused pair and the one-pair limits: 1e-14, since the first
+// repeats the same arithmetic on the same pairs (difference 0) and the second's u and p are 0 or 1
+// exactly, leaving one rounding per element.
 #include <catch2/catch.hpp>
 #include <Eigen/Dense>
 #include <cmath>
