@@ -12,10 +12,11 @@
 // not fit in any cache, and the recursion streams them 2m times, each pass also reading and
 // writing q: 8m = 64 vectors of 3N doubles from memory per iteration at m = 8 (counted from the
 // code, not measured). The compact form needs two passes over the history. The first takes the
-// new pair, writing s and y, and forms every dot product it needs: Sᵀg, Yᵀg, and the new column of R and of YᵀY (s_i·y and y_i·y,
-// computed, not differenced). The second forms H g, and g·(H g) beside it. Before it, L-BFGS ran
-// at 1.0·10⁷ particle-steps/s on the 10⁵ slab, against 3·10⁷ for MD on the same forces; perf put
-// a quarter of its time in the recursion (dem/NOTES.md, session 15).
+// new pair, writing s and y, and forms every dot product it needs: Sᵀg, Yᵀg, and the new column
+// of R and of YᵀY (s_i·y and y_i·y, computed, not differenced). The second forms H g, and g·(H g)
+// beside it. Before it, L-BFGS ran at 1.0·10⁷ particle-steps/s on the 10⁵ slab, against 3·10⁷ for
+// MD on the same forces; perf put a quarter of its time in the recursion (dem/NOTES.md, session
+// 15).
 //
 // Why the pairs stay double (float was tried, session 15): float halves the history's traffic
 // (to about 22 vectors per iteration, from 39, both counted) and gave 1.45 against 1.28·10⁷
