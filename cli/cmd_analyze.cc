@@ -29,6 +29,7 @@ struct AnalyzeArgs {
   std::vector<std::string> files;
   double r_min = 1, r_max = 10, r_step = 0.25, alpha = 0;
   std::string cells = "paper";
+  long max_cells_per_wall = 0;
   int bootstrap = 200;
   double n_min = 5;
   std::string nulls;
@@ -122,6 +123,7 @@ void run(const AnalyzeArgs& a) {
   opt.cells.r_max = a.r_max;
   opt.cells.r_step = a.r_step;
   opt.cells.cells = parse_cell_estimator(a.cells);
+  opt.cells.max_cells_per_wall = a.max_cells_per_wall;
   opt.alpha = a.alpha;
   opt.bootstrap = a.bootstrap;
   opt.n_min = a.n_min;
@@ -217,6 +219,11 @@ void add_analyze_command(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--cells", args->cells, "estimator: paper (overlapping) or independent (non-overlapping)")
       ->capture_default_str();
+  c->add_option("--max-cells-per-wall", args->max_cells_per_wall,
+                "paper cells: at most this many per wall, a seeded uniform subset of its centres (0: all; "
+                "for big periodic walls, where every contact is a centre)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--bootstrap", args->bootstrap,
                 "realisations of the interval model (parametric bootstrap on the same positions; >= 100, 0: none)")
       ->capture_default_str()

@@ -41,6 +41,7 @@ struct DesignArgs {
   double r_min = 1, r_max = 10, r_step = 0.25;
   bool r_max_given = false;
   std::string cells = "paper";
+  long max_cells_per_wall = 0;
   int bootstrap = 200;
   double n_min = 5, max_wall_fraction = 0.10;
   std::uint64_t seed = 1;
@@ -105,6 +106,7 @@ void run(const DesignArgs& a) {
   opt.cells.r_max = r_max;
   opt.cells.r_step = a.r_step;
   opt.cells.cells = parse_cell_estimator(a.cells);
+  opt.cells.max_cells_per_wall = a.max_cells_per_wall;
   opt.bootstrap = a.bootstrap;
   opt.n_min = a.n_min;
   opt.max_wall_fraction = a.max_wall_fraction;
@@ -172,6 +174,10 @@ void add_design_cell_command(CLI::App& app) {
       ->each([a](const std::string&) { a->r_max_given = true; });
   c->add_option("--r-step", a->r_step, "radius step")->capture_default_str();
   c->add_option("--cells", a->cells, "estimator: paper or independent")->capture_default_str();
+  c->add_option("--max-cells-per-wall", a->max_cells_per_wall,
+                "paper cells: at most this many per wall, a seeded uniform subset of its centres (0: all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--bootstrap", a->bootstrap, "realisations of the interval model (>= 100; 0: none)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

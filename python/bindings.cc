@@ -236,15 +236,16 @@ py::dict fit_pdf(const std::vector<std::vector<double>>& per_file, const std::st
 
 // ---- analyze: the options of cli/cmd_analyze.cc, the same two library calls, the one serialiser.
 py::dict analyze(const std::vector<WallForceField>& walls, const std::vector<std::string>& names, double r_min,
-                 double r_max, double r_step, double alpha, const std::string& cells, int bootstrap, double n_min,
-                 const std::string& null, int ensemble, std::uint64_t seed, double corr_bin, double corr_max,
-                 int threads) {
+                 double r_max, double r_step, double alpha, const std::string& cells, long max_cells_per_wall,
+                 int bootstrap, double n_min, const std::string& null, int ensemble, std::uint64_t seed,
+                 double corr_bin, double corr_max, int threads) {
   if (threads > 0) omp_set_num_threads(threads);
   AnalysisOptions opt;
   opt.cells.r_min = r_min;
   opt.cells.r_max = r_max;
   opt.cells.r_step = r_step;
   opt.cells.cells = parse_cell_estimator(cells);
+  opt.cells.max_cells_per_wall = max_cells_per_wall;
   opt.alpha = alpha;
   opt.bootstrap = bootstrap;
   opt.n_min = n_min;
@@ -271,7 +272,8 @@ py::dict analyze(const std::vector<WallForceField>& walls, const std::vector<std
 py::dict design(const std::vector<WallForceField>& given, const std::vector<std::string>& names,
                 const std::string& model, const std::vector<std::string>& params, double lx, double ly,
                 double radius_ratio, int realisations, double tolerance, double confidence, double r_min, double r_max,
-                double r_step, const std::string& cells, int bootstrap, double n_min, double max_wall_fraction,
+                double r_step, const std::string& cells, long max_cells_per_wall, int bootstrap, double n_min,
+                double max_wall_fraction,
                 std::uint64_t seed) {
   const int sources = !given.empty() + !model.empty();
   if (sources != 1) throw InputError("give exactly one of: wall files, --from DIR, --model NAME");
@@ -282,6 +284,7 @@ py::dict design(const std::vector<WallForceField>& given, const std::vector<std:
   opt.cells.r_max = r_max;
   opt.cells.r_step = r_step;
   opt.cells.cells = parse_cell_estimator(cells);
+  opt.cells.max_cells_per_wall = max_cells_per_wall;
   opt.bootstrap = bootstrap;
   opt.n_min = n_min;
   opt.max_wall_fraction = max_wall_fraction;

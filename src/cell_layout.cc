@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <string>
 
 #include "src/cell_grid.h"
 #include "src/errors.h"
@@ -58,6 +59,32 @@ std::vector<int> independent_centres(const CellLayout& s, const std::vector<Wall
   }
   std::sort(accepted.begin(), accepted.end());  // downstream sums run in one fixed order
   return accepted;
+}
+
+// The paper estimator's cells under CellOptions::max_cells_per_wall: per wall, every centre when
+// it has at most `cap`, else a uniform subset of `cap` drawn by a partial Fisher-Yates shuffle on
+// the wall's own stream (so a wall's subset does not depend on the other walls). Sorted, as
+// every `used` is.
+std::vector<int> capped_paper_centres(const CellLayout& s, std::size_t walls, long cap, std::uint64_t seed) {
+  std::vector<std::vector<int>> per_wall(walls);
+  for (int c = 0; c < static_cast<int>(s.wall.size()); ++c) per_wall[static_cast<size_t>(s.wall[c])].push_back(c);
+  std::vector<int> used;
+  for (size_t w = 0; w < walls; ++w) {
+    auto& v = per_wall[w];
+    const auto k = static_cast<std::size_t>(cap);
+    if (cap > 0 && v.size() > k) {
+      Rng rng = make_stream(seed, 0x7375627365740000ULL | w);  // "subset", wall w
+      for (std::size_t i = 0; i < k; ++i) {
+        const std::size_t left = v.size() - i;
+        const std::size_t j = i + std::min(left - 1, static_cast<std::size_t>(uniform01(rng) * static_cast<double>(left)));
+        std::swap(v[i], v[j]);
+      }
+      v.resize(k);
+    }
+    used.insert(used.end(), v.begin(), v.end());
+  }
+  std::sort(used.begin(), used.end());
+  return used;
 }
 
 // Two contacts of one wall at the same point: a duplicated row or file, never a packing.
@@ -277,9 +304,11 @@ CellLayout make_cell_layout(const std::vector<WallForceField>& walls, const Cell
     for (int slot = 0; slot < s.grids.back()->slots(); ++slot)
       slot_of[w][static_cast<size_t>(s.grids.back()->index(slot))] = slot;
   }
+  if (opt.max_cells_per_wall < 0)
+    throw InputError("--max-cells-per-wall " + std::to_string(opt.max_cells_per_wall) +
+                     ": expected a number of cells >= 1, or 0 for every centre");
   if (opt.cells == CellEstimator::paper) {
-    s.used.resize(static_cast<size_t>(m));
-    std::iota(s.used.begin(), s.used.end(), 0);
+    s.used = capped_paper_centres(s, walls.size(), opt.max_cells_per_wall, opt.seed);
   } else {
     s.used = independent_centres(s, walls, opt.r_max, opt.seed);
   }

@@ -34,6 +34,13 @@ struct CellOptions {
   double r_step = 0.25;
   CellEstimator cells = CellEstimator::paper;
   std::uint64_t seed = 1;  // order of the greedy non-overlapping selection (independent cells)
+  // Paper estimator only: at most this many cells per wall, a seeded uniform subset of the wall's
+  // eligible centres (0: every centre). Why: the sweep costs cells x <n(R_max)>, and a periodic
+  // wall makes every contact a centre, so at a fixed R_max/L it grows as the square of the wall's
+  // contacts (src/cell_layout.h). Cells that overlap this much carry little more than a subset
+  // does; the intervals stay calibrated because the interval model reads the same subset, and
+  // tests/test_interval_coverage.cc measures that coverage with the cap binding.
+  long max_cells_per_wall = 0;
 };
 
 // Radii R*_k of the grid; throws InputError on an empty or inverted range.

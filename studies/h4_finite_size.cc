@@ -1,8 +1,10 @@
 // H4 finite size: is the n ∝ δ^-1.5 anomaly a finite-wall effect (the paper's open question)?
 //
 // Provenance: DEM packings (dem::make_packing: ν = 0.68, linear spring-dashpot, growth, FIRE to
-// Ekin/Epot <= 1e-7, seed --seed) at N = 2000, 8000 and 20000 (default; --scale: 2000 … 10⁶,
-// every one relaxed by L-BFGS unless --relax says otherwise), or the packings given by --from
+// Ekin/Epot <= 1e-7, seed --seed) at N = 2000, 8000 and 20000 in cubes (default), or with --scale
+// periodic slabs L x L x 12 r_max (`granforce dem --box L,L,12 --periodic xy`) at N = 8000 …
+// 10⁶, every one relaxed by L-BFGS and read by at most 1000 paper cells per wall (the options
+// --slab-thickness, --max-cells-per-wall and --relax override either), or the packings given by --from
 // DIR... (directories with wall-*.csv and summary.json, e.g. from `granforce dem` or `granforce import lammps`). Packings are cached in CACHE/dem-*/
 // (--cache, default packings/ beside OUT) and reused when their options match. On each packing's six walls the
 // exponents s (<n> ∝ (δ_0/μ_P)^s) and t (σ_P/μ_P ∝ R*^t) are measured, with calibrated 95 %
@@ -49,6 +51,8 @@ int main(int argc, char** argv) {
   bool scale = false;
   std::string relax;
   std::vector<long> sizes;
+  double slab_thickness = -1;     // -1: the default of the run (cubes; 12 with --scale)
+  long max_cells_per_wall = -1;   // -1: the default of the run (every centre; 1000 with --scale)
   std::vector<std::string> from;
   CLI::App& app = study.app;
   app.add_option("--cache", cache, "where packings are cached (default: packings/ beside --out)");
@@ -57,6 +61,14 @@ int main(int argc, char** argv) {
   app.add_option("--sizes", sizes, "particle numbers (default 2000 8000 20000; --scale adds 100000 and 1000000)");
   app.add_option("--relax", relax, "DEM relaxation at every N: fire (default) or lbfgs (default with --scale)")
       ->check(CLI::IsMember({"fire", "lbfgs"}));
+  app.add_option("--slab-thickness", slab_thickness,
+                 "make each N a periodic slab L x L x T r_max (L from N and ν) instead of a cube; 0: cubes "
+                 "(default 0; 12 with --scale)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-cells-per-wall", max_cells_per_wall,
+                 "paper cells: at most this many per wall, a seeded subset of its centres (0: all; default 0, "
+                 "1000 with --scale)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--from", from, "packing directories (wall-*.csv, summary.json) instead of DEM runs")
       ->check(CLI::ExistingDirectory);
   app.add_option("--bootstrap", bootstrap, "interval-model realisations of the exponent intervals (>= 100)")
@@ -66,8 +78,18 @@ int main(int argc, char** argv) {
   // 10⁶ cube would take hours; L-BFGS takes 13 543 at 10⁵ (dem/NOTES.md, session 9). One relaxation
   // for every N of a run: the two routes give slightly different packings (lower Epot and z), and
   // a size series must not mix them.
-  study.scale_flag(scale, "bigger run: N up to 10^6, relaxed by L-BFGS (about 1.5 h on 2 cores: the 10^6 packing "
-                    "alone took 82 min; with the packings cached, the five sizes' analyses took 5 min)");
+  // Why --scale makes slabs: a 10⁶ cube's walls are 140 r_max wide, a 10⁶ slab's 490, and the
+  // slab's steps to static grow as N^0.29 against the cube's N^0.48 (dem/NOTES.md, sessions 14
+  // and 15: the 10⁶ cube took 82 min to make, the slab 30). Its walls have no edges, so every
+  // contact is a centre and R_max/L reaches 0.5.
+  // Why at most 1000 cells per wall with --scale: the paper sweep costs cells x <n(R_max)>, so at
+  // a fixed R_max/L it grows as (contacts per wall)²: the 10⁵ slab's two walls (10⁴ contacts each)
+  // took 109 s with every centre, the 10⁶ slab's would take about 3 h. The 8000 slab has about 830
+  // contacts per wall, so 1000 keeps every size near the same number of cells, which the α = 0
+  // half range depends on. Overlapping cells at R_max/L >= 0.1 share most of their contacts, so a
+  // subset loses little; the coverage of its intervals is measured in tests/test_interval_coverage.cc.
+  study.scale_flag(scale, "bigger run: periodic slabs of thickness 12 r_max, N = 8000 to 10^6, relaxed by L-BFGS, at "
+                    "most 1000 paper cells per wall (the 10^6 slab's packing alone took 30 min on 2 cores)");
   return study.run(argc, argv, [&](studies::StudyOutput& out) {
     const std::uint64_t seed = study.seed;
     const int threads = study.threads;
@@ -75,8 +97,33 @@ int main(int argc, char** argv) {
     out.keep_outside("--cache", cache);
     for (const auto& d : from) out.keep_outside("--from", d);
     if (sizes.empty())
-      sizes = scale ? std::vector<long>{2000, 8000, 20000, 100000, 1000000} : std::vector<long>{2000, 8000, 20000};
+      sizes = scale ? std::vector<long>{8000, 20000, 100000, 1000000} : std::vector<long>{2000, 8000, 20000};
     if (relax.empty()) relax = scale ? "lbfgs" : "fire";
+    if (slab_thickness < 0) slab_thickness = scale ? 12.0 : 0.0;
+    if (max_cells_per_wall < 0) max_cells_per_wall = scale ? 1000 : 0;
+    // Every size's scene, checked before any work starts (a slab's side must reach 7 r_max).
+    std::vector<dem::DemOptions> scenes;
+    if (from.empty())
+      for (long n : sizes) {
+        dem::DemOptions o;
+        o.particles = n;
+        o.volume_fraction = 0.68;
+        o.seed = seed;
+        o.threads = threads;
+        o.relax = relax;
+        if (slab_thickness > 0) {
+          const double side = dem::square_side_for(n, slab_thickness, o);
+          o.box = {side, side, slab_thickness};
+          o.periodic_xy = true;
+          o.particles = 0;  // from the box, as `granforce dem --box` takes it
+        }
+        try {
+          o = dem::plan_run(o).opt;
+        } catch (const InputError& e) {
+          throw InputError("--sizes " + std::to_string(n) + ": " + e.what());
+        }
+        scenes.push_back(o);
+      }
     StudyReport report("h4_finite_size", "H4: finite size",
                        "The anomaly (s > -2, t < -1) is a finite-wall effect: it shrinks as N grows at fixed R_max/L "
                        "and appears for shuffled forces on the same walls too.");
@@ -96,21 +143,16 @@ int main(int argc, char** argv) {
             {"N=" + std::to_string(n) + " " + std::filesystem::path(d).filename().string(), n, p.walls, d});
       }
     } else {
-      for (long n : sizes) {
-        dem::DemOptions o;
-        o.particles = n;
-        o.volume_fraction = 0.68;
-        o.seed = seed;
-        o.threads = threads;
-        o.relax = relax;
+      for (const auto& o : scenes) {
         auto p = studies::study_packing(cache, o);
-        packings.push_back({"N=" + std::to_string(n), n, p.walls, p.dir});
+        packings.push_back({"N=" + std::to_string(o.particles), o.particles, p.walls, p.dir});
       }
     }
     std::sort(packings.begin(), packings.end(), [](const Source& a, const Source& b) { return a.n < b.n; });
     AnalysisOptions a;
     a.bootstrap = bootstrap;
     a.seed = seed;
+    a.cells.max_cells_per_wall = max_cells_per_wall;
     a.interval_model = interval_model_factory();
     a.nulls = parse_null_list("shuffle");
     a.ensemble = ensemble;
@@ -132,6 +174,8 @@ int main(int argc, char** argv) {
     }
     report.parameters() = {{"seed", seed}, {"threads", threads},      {"bootstrap", bootstrap},   {"sizes", sizes},
                            {"ensemble", ensemble}, {"from", from}, {"relax", from.empty() ? relax : std::string()},
+                           {"slab_thickness", from.empty() ? slab_thickness : 0.0},
+                           {"max_cells_per_wall", max_cells_per_wall},
                            {"volume_fraction", 0.68}, {"r_max_over_l", fractions}};
     report.results()["packings"] = jp;
     out.text("exponents.csv", exponent_scan_csv(rows));

@@ -17,6 +17,7 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -205,6 +206,72 @@ TEST_CASE("the sweep's per-radius statistics equal those of every centre's press
       CHECK(one[k].delta_alpha == two[k].delta_alpha);
     }
   }
+}
+
+// CellOptions::max_cells_per_wall: the paper estimator reads a seeded subset of each wall's
+// centres, exactly the cap where a wall has more, every centre where it has fewer; the sweep's
+// statistics are those of that subset's pressures; each wall draws on its own stream; and the
+// independent estimator ignores the cap. Exact checks (counts, indices); the subset's statistics
+// against CellSamples at the tolerances of the case above.
+TEST_CASE("paper cells capped per wall: a seeded subset of each wall's centres", "[unit][cells]") {
+  const auto w0 = granforce::testing::poisson_wall(40, 700, 21, false);
+  const auto w1 = granforce::testing::poisson_wall(36, 560, 22, true);
+  CellOptions opt;
+  opt.r_min = 0.5;
+  opt.r_max = 6;
+  opt.r_step = 0.5;
+  const CellLayout all = make_cell_layout({w0, w1}, opt);
+  long eligible[2] = {0, 0};
+  for (int w : all.wall) ++eligible[w];
+  REQUIRE(eligible[0] > 120);  // the edged wall: contacts >= 6 r_max from every edge
+  REQUIRE(eligible[1] == 560);  // the periodic wall: every contact
+  opt.max_cells_per_wall = 120;
+  const CellLayout capped = make_cell_layout({w0, w1}, opt);
+  long per_wall[2] = {0, 0};
+  for (int c : capped.used) ++per_wall[capped.wall[static_cast<size_t>(c)]];
+  CHECK(per_wall[0] == 120);
+  CHECK(per_wall[1] == 120);
+  CHECK(std::is_sorted(capped.used.begin(), capped.used.end()));
+  CHECK(std::adjacent_find(capped.used.begin(), capped.used.end()) == capped.used.end());
+  CHECK(capped.centres() == all.centres());
+  // The same seed gives the same cells; another seed others.
+  CHECK(make_cell_layout({w0, w1}, opt).used == capped.used);
+  CellOptions other = opt;
+  other.seed = 2;
+  CHECK(make_cell_layout({w0, w1}, other).used != capped.used);
+  // Wall 1's subset does not depend on wall 0's centres (its own stream).
+  const auto w0b = granforce::testing::poisson_wall(40, 650, 23, false);
+  const CellLayout b = make_cell_layout({w0b, w1}, opt);
+  std::vector<int> c1a, c1b;
+  for (int c : capped.used)
+    if (capped.wall[static_cast<size_t>(c)] == 1) c1a.push_back(capped.contact[static_cast<size_t>(c)]);
+  for (int c : b.used)
+    if (b.wall[static_cast<size_t>(c)] == 1) c1b.push_back(b.contact[static_cast<size_t>(c)]);
+  CHECK(c1a == c1b);
+  // The sweep's statistics are those of the subset's pressures.
+  const auto samples = sample_pressure_cells({w0, w1}, CellOptions{opt.r_min, opt.r_max, opt.r_step});
+  const std::vector<std::vector<int>> rows(samples.r_star.size(), capped.used);
+  const auto a = radius_statistics(capped, {w0, w1}, 0.0, 1.0, 0.5, true, 0.05);
+  const auto ref = radius_statistics(samples, rows, 0.0, 1.0, 0.5, true, 0.05);
+  REQUIRE(a.size() == ref.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    INFO("R* = " << a[k].r_star);
+    CHECK(a[k].cells == 240);
+    CHECK(a[k].mean_n == ref[k].mean_n);
+    CHECK(a[k].mu_p == Approx(ref[k].mu_p).epsilon(1e-13));
+    CHECK(a[k].sigma_p == Approx(ref[k].sigma_p).epsilon(1e-11));
+    CHECK(a[k].delta_alpha == Approx(ref[k].delta_alpha).epsilon(1e-12));
+  }
+  // A cap no wall reaches leaves every centre; the independent estimator ignores the cap.
+  opt.max_cells_per_wall = 560;
+  CHECK(make_cell_layout({w0, w1}, opt).used == all.used);
+  opt.max_cells_per_wall = 120;
+  opt.cells = CellEstimator::independent;
+  CellOptions uncapped = opt;
+  uncapped.max_cells_per_wall = 0;
+  CHECK(make_cell_layout({w0, w1}, opt).used == make_cell_layout({w0, w1}, uncapped).used);
+  opt.max_cells_per_wall = -1;
+  CHECK_THROWS_WITH(make_cell_layout({w0, w1}, opt), Catch::Contains("--max-cells-per-wall"));
 }
 
 TEST_CASE("periodic wall: every contact a centre, minimum-image cells as the naive scan, R*_max up to half the period",

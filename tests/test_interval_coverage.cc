@@ -10,8 +10,8 @@
 //
 // Tolerance. Over R repetitions the coverage of a correct interval is Binomial(R, 0.95)/R with
 // sd = sqrt(0.95·0.05/R) = 1.26 % at R = 300. The acceptance band 95 % ± 4 % is 3.2 sd wide on
-// either side: a false failure with probability 0.0016 per check, 0.013 for the eight checks
-// (2 exponents × 2 estimators × 2 truths) of this file.
+// either side: a false failure with probability 0.0016 per check, 0.016 for the ten checks that
+// CI runs (2 exponents × 2 estimators × 2 truths, and 2 exponents of the capped iid case).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -58,8 +58,9 @@ std::vector<WallForceField> draw(const std::vector<WallForceField>& layout, cons
   return out;
 }
 
-AnalysisOptions options(CellEstimator est, double alpha, bool intervals, double r_max = 6) {
+AnalysisOptions options(CellEstimator est, double alpha, bool intervals, double r_max = 6, long cap = 0) {
   AnalysisOptions o;
+  o.cells.max_cells_per_wall = cap;
   o.cells.r_min = 1;
   o.cells.r_max = r_max;
   o.cells.r_step = 0.25;
@@ -79,9 +80,9 @@ struct Expectation {
 };
 
 Expectation expectation(const std::vector<WallForceField>& layout, const ForceFieldGenerator& g, CellEstimator est,
-                        double alpha, std::uint64_t seed, double r_max = 6) {
+                        double alpha, std::uint64_t seed, double r_max = 6, long cap = 0) {
   std::vector<double> s(kTruthReps), t(kTruthReps);
-  const AnalysisOptions o = options(est, alpha, false, r_max);
+  const AnalysisOptions o = options(est, alpha, false, r_max, cap);
 #pragma omp parallel for schedule(dynamic)
   for (int r = 0; r < kTruthReps; ++r) {
     const auto a = analyse_pressure_cells(draw(layout, g, seed + 1, static_cast<std::uint64_t>(r)), o);
@@ -106,7 +107,9 @@ Expectation expectation(const std::vector<WallForceField>& layout, const ForceFi
   return e;
 }
 
-void check_coverage(const std::string& which, CellEstimator est, bool periodic = false) {
+// cap: CellOptions::max_cells_per_wall (0: every centre). The truth is taken with the same cap,
+// so it is the capped estimator's own expectation, as the intervals' target must be.
+void check_coverage(const std::string& which, CellEstimator est, bool periodic = false, long cap = 0) {
   // Periodic: the slab's case (two edgeless walls, every contact a centre, R* up to 10), on RSA
   // positions of two 40 x 40 walls taken as periodic (their seams keep RSA's empty strip of one
   // r_min, which the truth sees too); the truth's GRF and the interval model's are minimum-image.
@@ -114,14 +117,16 @@ void check_coverage(const std::string& which, CellEstimator est, bool periodic =
   for (auto& w : layout) w.wall.periodic = periodic;
   const auto g = truth(which);
   const double r_max = periodic ? 10 : 6;
-  const Expectation e = expectation(layout, *g, est, 0, 7, r_max);
+  const Expectation e = expectation(layout, *g, est, 0, 7, r_max, cap);
   const int reps = repetitions();
   int cover_s = 0, cover_t = 0;
   double sd_s = 0, sd_t = 0;  // mean interval-model sd, against the true sd sqrt(kTruthReps)·se
-  const AnalysisOptions o = options(est, 0, true, r_max);
+  const AnalysisOptions o = options(est, 0, true, r_max, cap);
+  long cells = 0, centres = 0;
   for (int r = 0; r < reps; ++r) {
     const auto a = analyse_pressure_cells(draw(layout, *g, 11, static_cast<std::uint64_t>(r)), o);
     REQUIRE(a.n_delta.has_interval);
+    cells = a.cells_used, centres = a.centres;
     cover_s += a.n_delta.ci_low <= e.s_star && e.s_star <= a.n_delta.ci_high;
     cover_t += a.sigma_r.ci_low <= e.t && e.t <= a.sigma_r.ci_high;
     sd_s += a.n_delta.model_stderr / reps;
@@ -130,9 +135,10 @@ void check_coverage(const std::string& which, CellEstimator est, bool periodic =
   const double cs = static_cast<double>(cover_s) / reps, ct = static_cast<double>(cover_t) / reps;
   std::printf(
       "coverage %s %s: s* = 1/E[b] = %.4f covered %.3f (mean s %.4f); E[t] = %.4f ± %.4f covered %.3f "
-      "(sd true %.4f, model %.4f); %d repetitions%s\n",
+      "(sd true %.4f, model %.4f); %d repetitions%s; %ld cells of %ld centres\n",
       which.c_str(), to_string(est).c_str(), e.s_star, cs, e.s, e.t, e.t_se, ct, e.t_se * std::sqrt(kTruthReps), sd_t,
-      reps, periodic ? " (periodic)" : "");
+      reps, periodic ? " (periodic)" : "", cells, centres);
+  if (cap > 0) REQUIRE(cells < centres);  // the cap binds: this is the capped set-up
   (void)sd_s;
   CHECK(std::abs(cs - 0.95) <= 0.04);
   CHECK(std::abs(ct - 0.95) <= 0.04);
@@ -157,6 +163,18 @@ TEST_CASE("interval coverage of a correlated GRF with independent cells", "[slow
 // coverage is in README ("The interval"): 93.7 % for s, 94.0 % for t, 300 repetitions.
 TEST_CASE("interval coverage of a correlated GRF on periodic walls with paper cells", "[.periodic][slow][stat]") {
   check_coverage("grf", CellEstimator::paper, true);
+}
+// The capped paper estimator (CellOptions::max_cells_per_wall), as H4 --scale reads big slab
+// walls: a seeded subset of the centres, the same subset for the data, the truth and the interval
+// model. On the periodic walls (every contact a centre, about 690 per wall) 150 cells per wall.
+// The iid case runs in CI; the GRF's is hidden for the periodic case's reason above (run by name:
+// `test_interval_coverage "[.capped]"`), and its measured coverage is in README ("The interval").
+TEST_CASE("interval coverage of iid forces on periodic walls with 150 paper cells per wall", "[slow][stat]") {
+  check_coverage("iid", CellEstimator::paper, true, 150);
+}
+TEST_CASE("interval coverage of a correlated GRF on periodic walls with 150 paper cells per wall",
+          "[.capped][slow][stat]") {
+  check_coverage("grf", CellEstimator::paper, true, 150);
 }
 
 // Regression dilution gone: on iid forces with independent cells the mean s is near the CLT's -2.

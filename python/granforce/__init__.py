@@ -239,8 +239,8 @@ def _walls_of(fields):
     return fields
 
 
-def analyze(fields, *, r_min=1.0, r_max=10.0, r_step=0.25, alpha=0.0, cells="paper", bootstrap=200, n_min=5.0,
-            null="", ensemble=99, seed=1, corr_bin=0.5, corr_max=20.0, threads=0):
+def analyze(fields, *, r_min=1.0, r_max=10.0, r_step=0.25, alpha=0.0, cells="paper", max_cells_per_wall=0,
+            bootstrap=200, n_min=5.0, null="", ensemble=99, seed=1, corr_bin=0.5, corr_max=20.0, threads=0):
     """Pressure-cell statistics, exponents with intervals and C(r) of pooled walls, as
     ``granforce analyze`` (same options and defaults). ``fields``: a field, a path, a DataFrame, a
     list of them, or a packing (make_packing, read_packing). Returns the content of the CLI's
@@ -249,13 +249,13 @@ def analyze(fields, *, r_min=1.0, r_max=10.0, r_step=0.25, alpha=0.0, cells="pap
     if not isinstance(null, str):
         null = ",".join(null)
     return _columns(_core.analyze(walls, names, float(r_min), float(r_max), float(r_step), float(alpha), cells,
-                                  int(bootstrap), float(n_min), null, int(ensemble), int(seed), float(corr_bin),
-                                  float(corr_max), int(threads)))
+                                  int(max_cells_per_wall), int(bootstrap), float(n_min), null, int(ensemble),
+                                  int(seed), float(corr_bin), float(corr_max), int(threads)))
 
 
 def design_cell(fields=None, *, model=None, params=None, lx=80.0, ly=80.0, radius_ratio=2.0, realisations=10,
                 tolerance=0.05, confidence=0.95, r_min=1.0, r_max=10.0, r_step=0.25, cells="paper",
-                bootstrap=200, n_min=5.0, max_wall_fraction=0.10, seed=1):
+                max_cells_per_wall=0, bootstrap=200, n_min=5.0, max_wall_fraction=0.10, seed=1):
     """The pressure-cell size for a reading within +-tolerance of the mean pressure with the given
     confidence, as ``granforce design-cell``: from fields (a field, path, DataFrame, list, a packing
     or a packing directory: the CLI's --from DIR) or from a model on RSA walls (``model="qmodel",
@@ -268,5 +268,5 @@ def design_cell(fields=None, *, model=None, params=None, lx=80.0, ly=80.0, radiu
     plist = ["%s=%s" % (k, _param_string(v)) for k, v in (params or {}).items()]
     return _columns(_core.design_cell(walls, names, model or "", plist, float(lx), float(ly), float(radius_ratio),
                                       int(realisations), float(tolerance), float(confidence), float(r_min),
-                                      float(r_max), float(r_step), cells, int(bootstrap), float(n_min),
-                                      float(max_wall_fraction), int(seed)))
+                                      float(r_max), float(r_step), cells, int(max_cells_per_wall), int(bootstrap),
+                                      float(n_min), float(max_wall_fraction), int(seed)))

@@ -172,6 +172,18 @@ def test_analyze_on_numpy_arrays_matches_cli(tmp_path, fields):
     close(res_paths["inputs"], ref["inputs"])
 
 
+def test_analyze_capped_cells_matches_cli(tmp_path, fields):
+    # --max-cells-per-wall: the same seeded subset of paper cells from Python as from the CLI.
+    cli("analyze", *fields, "--r-max", 5, "--r-step", 0.5, "--max-cells-per-wall", 20, "--bootstrap", 100,
+        "--no-figures", "--out", tmp_path / "a", "--json", tmp_path / "a.json")
+    ref = json.loads((tmp_path / "a.json").read_text())
+    res = gf.analyze(fields, r_max=5, r_step=0.5, max_cells_per_wall=20, bootstrap=100)
+    assert ref["options"]["max_cells_per_wall"] == 20
+    assert res["cells"]["used"] == ref["cells"]["used"] < ref["cells"]["centres"]
+    close(res["n_delta_exponent"], ref["n_delta_exponent"])
+    assert_columns_equal(res["radii"], ref["radii"])
+
+
 def test_analyze_independent_alpha_matches_cli(tmp_path, fields):
     # R*_max = 3: one small wall holds enough non-overlapping cells (the analyser refuses fewer than 10).
     cli("analyze", fields[0], "--r-max", 3, "--cells", "independent", "--alpha", 0.1, "--bootstrap", 100,
