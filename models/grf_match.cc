@@ -32,7 +32,8 @@ double fit_amplitude(const Bins& b, const std::vector<double>& g, double& a) {
 // The families' shapes g = C/σ² in closed form (the same formulas as models/grf_covariance.h; the
 // chosen fit is built with make_covariance), so the grid search needs no covariance objects.
 // Grid search of one family; updates `best` when it finds a lower χ².
-void search_family(const Bins& b, const std::string& family, double r_unit, MatchedFit& best, double& best_chi2) {
+void search_family(const Bins& b, const std::string& family, double r_unit, double min_wavelength, MatchedFit& best,
+                   double& best_chi2) {
   std::vector<double> lengths, wavelengths{0.0};
   // ℓ up to the measured range (the largest bin), never beyond it: see the header.
   const double max_length = *std::max_element(b.r.begin(), b.r.end());
@@ -40,9 +41,13 @@ void search_family(const Bins& b, const std::string& family, double r_unit, Matc
     const double ell = 0.05 * std::pow(2000.0, k / 119.0) * r_unit;
     if (ell <= max_length || lengths.empty()) lengths.push_back(ell);
   }
-  if (family == "oscillation") {
+  if (family == "oscillation") {  // the grid's points from the Nyquist wavelength on (the header says why)
     wavelengths.clear();
-    for (int k = 0; k < 60; ++k) wavelengths.push_back(0.5 * std::pow(80.0, k / 59.0) * r_unit);
+    for (int k = 0; k < 60; ++k) {
+      const double lambda = 0.5 * std::pow(80.0, k / 59.0) * r_unit;
+      if (lambda >= min_wavelength * (1 - 1e-12)) wavelengths.push_back(lambda);
+    }
+    if (wavelengths.empty()) return;
   }
   const size_t m = b.r.size();
   // J0(2π r_k/λ) once per wavelength.
@@ -127,8 +132,9 @@ std::shared_ptr<const IsotropicCovariance> matched_covariance(const WallForceFie
   }
   MatchedFit best;
   double best_chi2 = INFINITY;
+  const double nyquist = 2 * options.corr_bin * field.wall.r_max;
   for (const auto& f : families)
-    if (model == "auto" || model == f) search_family(b, f, field.wall.r_max, best, best_chi2);
+    if (model == "auto" || model == f) search_family(b, f, field.wall.r_max, nyquist, best, best_chi2);
   if (!(best.amplitude > 1e-6))
     throw InputError(label + ": the fitted correlation amplitude is 0 (no spatial correlation to match; use shuffle)");
   const int dof = std::max(1, static_cast<int>(b.r.size()) - (best.family == "oscillation" ? 3 : 2));

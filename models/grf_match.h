@@ -11,8 +11,16 @@
 //   hyperuniform  g = (1 - r²/2ℓ²) exp(-r²/2ℓ²)       (α = 2) a negative lobe with ∫ρ d²x = 1 - a.
 // Weighted least squares, weights 1/s_k² (pair counts where a bin has no error), the shape
 // parameters on log grids (ℓ from 0.05 r_max up to 100 r_max or the measured range, the largest
-// bin centre, whichever is less; λ 0.5 … 40 r_max), a in closed form clamped to [0, 1]. "auto"
-// (the default) takes the family of least χ²; every choice is positive definite.
+// bin centre, whichever is less; λ from the Nyquist wavelength of the bins, 2 × corr_bin, up to 40
+// r_max), a in closed form clamped to [0, 1]. "auto" (the default) takes the family of least χ²;
+// every choice is positive definite.
+// Why λ stops at twice the bin width: a shorter wavelength is aliased. Sampled at the bin centres,
+// J0(2π r_k/λ) at λ = 0.5 r_max (the grid's end before session 16, with 0.5 r_max bins) is a smooth
+// negative dip, and the fit took it on 12 of 34 DEM walls probed (the main job's packings and H4's
+// slabs), while the model's C(r) between the centres oscillates on a scale below the contact
+// spacing that the data never measured. The GRF grid that resolves it (λ/8) then exceeded the
+// FFT's 2^25 nodes on the 10⁶ slab's 490 r_max wall, and every interval of H4 --scale at N = 10⁶
+// failed (dem/NOTES.md, session 16).
 // Why ℓ stops at the measured range: beyond it the fit extrapolates, and a nearly flat ρ over the
 // bins is a wall-wide offset the data cannot tell from a longer length. On the main job's periodic
 // 100 x 100 slab walls (C(r) measured to 10 r_max) the fit without that bound chose ℓ = 100 r_max on

@@ -59,35 +59,37 @@ struct Recorded {
 };
 
 // From `granforce analyze` of cd99ebc on tests/data/cube8000 (summary.json, full precision),
-// except the intervals and the grf null's numbers: those are of the commit that bounds the
-// copula's fitted length by the measured range of C(r) (models/grf_match.h), which changed the
-// interval model's and the grf null's fields on these walls (the grf null's s p-value, paper
-// cells, from 0.22 to 0.20; its other ranks, and every number that does not draw from the copula,
-// are cd99ebc's).
+// except the intervals and the grf null's numbers, which draw from the copula fitted to each wall's
+// C(r) (models/grf_match.h). Those are of session 16's commit, which starts the fit's wavelengths
+// at the bins' Nyquist wavelength: walls x1 and z1 had taken λ = 0.5 r_max, an aliased fit. It
+// moved the grf null's s p-value from 0.20 to 0.38 (paper cells) and from 0.14 to 0.16
+// (independent), and its t p-value from 0.28 to 0.36 (independent). (An earlier change, the
+// fitted length bounded by the measured range, had moved the paper cells' from 0.22 to 0.20.)
+// Every number that does not draw from the copula is cd99ebc's.
 const Recorded kPaper = {-1.62115530339324,
-                         -1.9940620192783631,
-                         -1.3537964655784256,
+                         -1.9625693207397858,
+                         -1.345729718086831,
                          -1.2969541996850695,
-                         -1.463111120800893,
-                         -1.1418198949656213,
+                         -1.4629633526961447,
+                         -1.1503425229295872,
                          {{"shuffle", 0.34, -1.8191670424641073, 0.04, -1.0535701744364117},
                           {"fixed-sum", 0.36, -1.778747855261099, 0.02, -1.071226106812796},
                           {"iid", 0.12, -1.833694303618083, 0.02, -1.0306857317695026},
-                          {"grf", 0.2, -1.851636396911877, 0.02, -1.0438093443057876}},
+                          {"grf", 0.38, -1.7920898962989964, 0.02, -1.0652112817058639}},
                          {1.0, 1.0028530670470757, 1248.2594836822734, 783.3342781454213, 2141.132698291},
                          {6.0, 48.400855920114125, 1696.2890991637278, 103.48905667278184, 331.51739838448555},
                          701,
                          701};
 const Recorded kIndependent = {-1.4099362976341419,
-                               -2.448274762605594,
-                               -0.9912482812993343,
+                               -2.395411978686085,
+                               -1.0136199222654698,
                                -1.1985773372560367,
-                               -1.694395282873746,
-                               -0.7406246704958115,
+                               -1.6640264029715333,
+                               -0.7172264508914116,
                                {{"shuffle", 0.18, -2.206320548702748, 0.3, -0.9603839756751555},
                                 {"fixed-sum", 0.16, -2.105039393622866, 0.48, -1.0182443309860696},
                                 {"iid", 0.1, -2.2440999932555603, 0.22, -0.9581449802006841},
-                                {"grf", 0.14, -2.1551098494074816, 0.28, -0.9799374431352453}},
+                                {"grf", 0.16, -2.1358396560437467, 0.36, -0.9942994232199237}},
                                {1.0, 1.0, 942.2759877845949, 581.0520488449821, 1044.6845113612287},
                                {6.0, 47.84615384615385, 1694.4001415708976, 103.13522478124601, 185.51809238416809},
                                701,
@@ -135,7 +137,7 @@ AnalysisOptions main_job_options(CellEstimator cells) {
 
 }  // namespace
 
-TEST_CASE("N = 8000 cube: the cell sweep gives cd99ebc's exponents, intervals, null tests and cells",
+TEST_CASE("N = 8000 cube: the cell sweep gives cd99ebc's exponents, cells and copula-free nulls, and the recorded intervals",
           "[regression][cells]") {
   const auto walls = cube_walls();
   SECTION("paper cells") {
@@ -157,12 +159,12 @@ TEST_CASE("N = 8000 cube: the cell sweep gives cd99ebc's exponents, intervals, n
     CHECK_FALSE(d.direct.found);
     CHECK(d.answer == "power_law");
     check_close(d.power_law.n, 198.08566660214038, "power-law n");
-    check_close(d.power_law.n_low, 79.84543421475618, "power-law n_low");
-    check_close(d.power_law.n_high, 371.5693662271788, "power-law n_high");
+    check_close(d.power_law.n_low, 88.40342259166775, "power-law n_low");
+    check_close(d.power_law.n_high, 347.9411801064673, "power-law n_high");
     check_close(d.power_law.r_star, 12.138115205301652, "power-law R*");
     check_close(d.exponent, -1.5531593851352148, "s at alpha = 0.05");
     check_close(d.clt.n, 687.2796365362976, "CLT n");
-    check_close(d.clt.n_low, 646.0675731717761, "CLT n_low");
+    check_close(d.clt.n_low, 647.8448456006344, "CLT n_low");
   }
 }
 

@@ -21,6 +21,7 @@
 #include "models/grf_match.h"
 #include "models/marginal_transform.h"
 #include "src/errors.h"
+#include "src/field_csv.h"
 
 using namespace granforce;
 
@@ -508,6 +509,30 @@ TEST_CASE("GRF with --match: C(r) of a field with known correlation is recovered
   CHECK(sur.forces.minCoeff() >= field.forces.minCoeff());
   CHECK(sur.forces.maxCoeff() <= field.forces.maxCoeff());
   CHECK(sur.forces.mean() == Approx(field.forces.mean()).epsilon(0.15));
+}
+
+// The wavelength bound of models/grf_match.h. On the N = 8000 cube's walls x1 and z1 (tests/data,
+// the interval model's options: 0.5 r_max bins to 10 r_max, Gaussian level, empirical marginal)
+// the fit before the bound took λ = 0.5 r_max, the end of its grid, which the 0.5 r_max bins alias.
+// Exact checks: every oscillation the fit returns has λ >= 2 bins, at two bin widths.
+TEST_CASE("GRF with --match: no oscillation shorter than the bins' Nyquist wavelength", "[unit][grf]") {
+  for (const char* wall : {"x1", "z1"}) {
+    const auto field = read_field_csvs({std::string(GRANFORCE_TEST_DATA) + "/cube8000/wall-" + wall + ".csv"})[0];
+    const GaussianMarginalMap map(std::make_shared<EmpiricalPdf>(field.forces, "wall"));
+    for (double bin : {0.5, 0.25}) {
+      CorrelationOptions c;
+      c.corr_bin = bin;
+      c.corr_max = 10;
+      c.r_max_cells = 0;
+      for (const char* family : {"auto", "oscillation"}) {
+        MatchedFit fit;
+        matched_covariance(field, c, wall, family, &fit, &map);
+        INFO(wall << ", bin " << bin << ", " << family << ": " << fit.family << " l = " << fit.length
+                  << " lambda = " << fit.wavelength);
+        if (fit.family == "oscillation") CHECK(fit.wavelength >= 2 * bin * field.wall.r_max * (1 - 1e-12));
+      }
+    }
+  }
 }
 
 TEST_CASE("GRF with --match: an anti-correlated field is matched by a family with a negative lobe", "[stat][grf]") {
