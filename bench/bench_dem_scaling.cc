@@ -179,12 +179,7 @@ int main(int argc, char** argv) {
     o.seed = seed;
     o.threads = threads;
     o.relax = relax;
-    if (slab_thickness > 0) {
-      const double side = square_side_for(n, slab_thickness, o);
-      o.box = {side, side, slab_thickness};
-      o.periodic_xy = true;
-      o.particles = 0;
-    }
+    if (slab_thickness > 0) set_slab_scene(o, n, slab_thickness);
     try {
       validate_options(o);
     } catch (const std::exception& e) {

@@ -63,6 +63,13 @@ double square_side_for(long n, double thickness, const DemOptions& o) {
   return std::sqrt(static_cast<double>(n) * mean_sphere_volume(o) / (o.volume_fraction * thickness * r1 * r1 * r1));
 }
 
+void set_slab_scene(DemOptions& o, long n, double thickness) {
+  const double side = square_side_for(n, thickness, o);
+  o.box = {side, side, thickness};
+  o.periodic_xy = true;
+  o.particles = 0;
+}
+
 RunPlan plan_run(const DemOptions& given) {
   auto bad = [](const std::string& m) { throw InputError(m); };
   DemOptions o = given;

@@ -94,6 +94,10 @@ long particles_for_box(const DemOptions& opt);
 // The side L (units of r_max) of a square wall such that an L × L × thickness box holds n
 // particles at opt's ν and radii (the inverse of particles_for_box, before its rounding).
 double square_side_for(long n, double thickness, const DemOptions& opt);
+// Makes opt the periodic slab of big walls that holds about n particles: box L × L × thickness
+// (L = square_side_for), periodic in x and y, particles = 0 so that N follows from the box, as
+// `granforce dem --box L,L,T --periodic xy` takes it. Set ν and the radii first.
+void set_slab_scene(DemOptions& opt, long n, double thickness);
 
 // Rejects bad parameters with one message naming the option, before any work starts (throws
 // InputError), and resolves the law and the timestep.

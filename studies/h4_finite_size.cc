@@ -111,12 +111,7 @@ int main(int argc, char** argv) {
         o.seed = seed;
         o.threads = threads;
         o.relax = relax;
-        if (slab_thickness > 0) {
-          const double side = dem::square_side_for(n, slab_thickness, o);
-          o.box = {side, side, slab_thickness};
-          o.periodic_xy = true;
-          o.particles = 0;  // from the box, as `granforce dem --box` takes it
-        }
+        if (slab_thickness > 0) dem::set_slab_scene(o, n, slab_thickness);
         try {
           o = dem::plan_run(o).opt;
         } catch (const InputError& e) {
@@ -201,10 +196,31 @@ int main(int argc, char** argv) {
     report.figure("s_vs_rmax_over_l.png",
                   "n(δ) exponent s against R_max/L per N (paper estimator, calibrated 95 % CIs)");
     report.figure("t_vs_rmax_over_l.png", "σ exponent t against R_max/L per N (paper estimator, 95 % CIs)");
+    std::string scene = slab_thickness > 0 && from.empty()
+                            ? "Periodic slabs L × L × " + display(slab_thickness, 4) + " r_max (walls at z only, no edges: "
+                                  "every contact a centre)"
+                            : std::string(from.empty() ? "Cubes with six walls" : "The packings given by --from");
+    scene += max_cells_per_wall > 0
+                 ? "; paper cells: at most " + std::to_string(max_cells_per_wall) +
+                       " per wall, a seeded uniform subset of its centres (the `cells` column counts them), the "
+                       "same subset for the DEM, its shuffles and the interval model."
+                 : "; paper cells: every centre.";
+    report.paragraph(scene);
     report.table(exponent_scan_markdown(rows));
 
     // Verdicts.
-    const auto& big = packings.back();
+    // The verdicts' largest N is the largest whose rows did not all fail; one that did is named.
+    auto any_row = [&](const Source& p) {
+      return std::any_of(rows.begin(), rows.end(),
+                         [&](const ExponentScanRow& r) { return r.label == "DEM " + p.label && r.error.empty(); });
+    };
+    std::size_t big_at = packings.size() - 1;
+    while (big_at > 0 && !any_row(packings[big_at])) {
+      report.paragraph("**Every row of DEM " + packings[big_at].label +
+                       " failed** (the table says why); the verdicts below take the largest N that has results.");
+      --big_at;
+    }
+    const auto& big = packings[big_at];
     const auto& small = packings.front();
     auto null_text = [](const ExponentScanRow& r) {
       const NullTest* t = find_null_test(r.analysis, "shuffle");
