@@ -37,9 +37,8 @@ struct CellOptions {
   // Paper estimator only: at most this many cells per wall, a seeded uniform subset of the wall's
   // eligible centres (0: every centre). Why: the sweep costs cells x <n(R_max)>, and a periodic
   // wall makes every contact a centre, so at a fixed R_max/L it grows as the square of the wall's
-  // contacts (src/cell_layout.h). Cells that overlap this much carry little more than a subset
-  // does; the intervals stay calibrated because the interval model reads the same subset, and
-  // tests/test_interval_coverage.cc measures that coverage with the cap binding.
+  // contacts (src/cell_layout.h). The interval model and the nulls read the same subset, and
+  // tests/test_interval_coverage.cc measures the intervals' coverage with the cap binding.
   long max_cells_per_wall = 0;
 };
 

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache, "where packings are cached (default: packings/ beside --out)");
   study.seed_option("DEM, shuffle and bootstrap seed");
   study.threads_option(2, 1, "DEM threads");
-  app.add_option("--sizes", sizes, "particle numbers (default 2000 8000 20000; --scale adds 100000 and 1000000)");
+  app.add_option("--sizes", sizes, "particle numbers (default 2000 8000 20000; with --scale 8000 20000 100000 1000000)");
   app.add_option("--relax", relax, "DEM relaxation at every N: fire (default) or lbfgs (default with --scale)")
       ->check(CLI::IsMember({"fire", "lbfgs"}));
   app.add_option("--slab-thickness", slab_thickness,
@@ -84,10 +84,11 @@ int main(int argc, char** argv) {
   // contact is a centre and R_max/L reaches 0.5.
   // Why at most 1000 cells per wall with --scale: the paper sweep costs cells x <n(R_max)>, so at
   // a fixed R_max/L it grows as (contacts per wall)²: the 10⁵ slab's two walls (10⁴ contacts each)
-  // took 109 s with every centre, the 10⁶ slab's would take about 3 h. The 8000 slab has about 830
-  // contacts per wall, so 1000 keeps every size near the same number of cells, which the α = 0
-  // half range depends on. Overlapping cells at R_max/L >= 0.1 share most of their contacts, so a
-  // subset loses little; the coverage of its intervals is measured in tests/test_interval_coverage.cc.
+  // took 109 s with every centre, and that scaling puts the 10⁶ slab's at about 3 h. The 8000
+  // slab has about 830 contacts per wall, so 1000 keeps every size near the same number of cells,
+  // which the α = 0 half range depends on. Our reasoning, not measured: cells at R_max/L >= 0.1
+  // share most of their contacts, so a subset loses little. The coverage of its intervals is
+  // measured (tests/test_interval_coverage.cc).
   study.scale_flag(scale, "bigger run: periodic slabs of thickness 12 r_max, N = 8000 to 10^6, relaxed by L-BFGS, at "
                     "most 1000 paper cells per wall (the 10^6 slab's packing alone took 30 min on 2 cores)");
   return study.run(argc, argv, [&](studies::StudyOutput& out) {
