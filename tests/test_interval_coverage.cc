@@ -10,8 +10,8 @@
 //
 // Tolerance. Over R repetitions the coverage of a correct interval is Binomial(R, 0.95)/R with
 // sd = sqrt(0.95·0.05/R) = 1.26 % at R = 300. The acceptance band 95 % ± 4 % is 3.2 sd wide on
-// either side: a false failure with probability 0.0016 per check, 0.016 for the ten checks that
-// CI runs (2 exponents × 2 estimators × 2 truths, and 2 exponents of the capped iid case).
+// either side: a false failure with probability 0.0016 per check, 0.013 for the eight checks that
+// CI runs (2 exponents × 2 estimators × 2 truths).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -166,10 +166,12 @@ TEST_CASE("interval coverage of a correlated GRF on periodic walls with paper ce
 }
 // The capped paper estimator (CellOptions::max_cells_per_wall), as H4 --scale reads big slab
 // walls: a seeded subset of the centres, the same subset for the data, the truth and the interval
-// model. On the periodic walls (every contact a centre, about 690 per wall) 150 cells per wall.
-// The iid case runs in CI; the GRF's is hidden for the periodic case's reason above (run by name:
-// `test_interval_coverage "[.capped]"`), and its measured coverage is in README ("The interval").
-TEST_CASE("interval coverage of iid forces on periodic walls with 150 paper cells per wall", "[slow][stat]") {
+// model. On the periodic walls (every contact a centre, about 760 per wall) 150 cells per wall.
+// Both are hidden (run by name: `test_interval_coverage "[.capped]"`), and their measured coverage
+// is in README ("The interval"). Why the iid case too: alone it takes 45 s, but in CI's `ctest -j2`
+// beside a GRF case, each with OpenMP threads on 2 cores, it took 620 s, and that GRF case 2193 s
+// against 1311 s in the CI before (session 16); CI has 90 min.
+TEST_CASE("interval coverage of iid forces on periodic walls with 150 paper cells per wall", "[.capped][slow][stat]") {
   check_coverage("iid", CellEstimator::paper, true, 150);
 }
 TEST_CASE("interval coverage of a correlated GRF on periodic walls with 150 paper cells per wall",
