@@ -76,7 +76,8 @@ std::vector<int> capped_paper_centres(const CellLayout& s, std::size_t walls, lo
       Rng rng = make_stream(seed, 0x7375627365740000ULL | w);  // "subset", wall w
       for (std::size_t i = 0; i < k; ++i) {
         const std::size_t left = v.size() - i;
-        const std::size_t j = i + std::min(left - 1, static_cast<std::size_t>(uniform01(rng) * static_cast<double>(left)));
+        const auto draw = static_cast<std::size_t>(uniform01(rng) * static_cast<double>(left));
+        const std::size_t j = i + std::min(left - 1, draw);
         std::swap(v[i], v[j]);
       }
       v.resize(k);
@@ -249,6 +250,9 @@ double largest_allowed_r_max(const std::vector<WallForceField>& walls) {
 
 CellLayout make_cell_layout(const std::vector<WallForceField>& walls, const CellOptions& opt) {
   if (walls.empty()) throw InputError("no wall force fields to analyse");
+  if (opt.max_cells_per_wall < 0)
+    throw InputError("--max-cells-per-wall " + std::to_string(opt.max_cells_per_wall) +
+                     ": expected a number of cells >= 1, or 0 for every centre");
   CellLayout s;
   s.r_star = radius_grid(opt);
   s.r_unit = walls.front().wall.r_max;
@@ -304,9 +308,6 @@ CellLayout make_cell_layout(const std::vector<WallForceField>& walls, const Cell
     for (int slot = 0; slot < s.grids.back()->slots(); ++slot)
       slot_of[w][static_cast<size_t>(s.grids.back()->index(slot))] = slot;
   }
-  if (opt.max_cells_per_wall < 0)
-    throw InputError("--max-cells-per-wall " + std::to_string(opt.max_cells_per_wall) +
-                     ": expected a number of cells >= 1, or 0 for every centre");
   if (opt.cells == CellEstimator::paper) {
     s.used = capped_paper_centres(s, walls.size(), opt.max_cells_per_wall, opt.seed);
   } else {
