@@ -48,20 +48,20 @@ class Engine {
   const ParticleState& state() const { return state_; }
   ThreadSums& sums() { return sums_; }
 
-  std::vector<double>& x() { return state_.x; }
-  std::vector<double>& y() { return state_.y; }
-  std::vector<double>& z() { return state_.z; }
-  std::vector<double>& vx() { return state_.vx; }
-  std::vector<double>& vy() { return state_.vy; }
-  std::vector<double>& vz() { return state_.vz; }
-  const std::vector<double>& fx() const { return state_.fx; }
-  const std::vector<double>& fy() const { return state_.fy; }
-  const std::vector<double>& fz() const { return state_.fz; }
-  std::vector<double>& radius() { return state_.r; }
-  const std::vector<double>& radius() const { return state_.r; }
-  const std::vector<double>& mass() const { return state_.m; }
-  const std::vector<double>& inv_mass() const { return state_.inv_m; }
-  const std::vector<long>& ids() const { return state_.id; }
+  BigVector<double>& x() { return state_.x; }
+  BigVector<double>& y() { return state_.y; }
+  BigVector<double>& z() { return state_.z; }
+  BigVector<double>& vx() { return state_.vx; }
+  BigVector<double>& vy() { return state_.vy; }
+  BigVector<double>& vz() { return state_.vz; }
+  const BigVector<double>& fx() const { return state_.fx; }
+  const BigVector<double>& fy() const { return state_.fy; }
+  const BigVector<double>& fz() const { return state_.fz; }
+  BigVector<double>& radius() { return state_.r; }
+  const BigVector<double>& radius() const { return state_.r; }
+  const BigVector<double>& mass() const { return state_.m; }
+  const BigVector<double>& inv_mass() const { return state_.inv_m; }
+  const BigVector<long>& ids() const { return state_.id; }
 
   // ---- results of the last compute_forces ----
   double epot() const { return loop_.epot(); }
@@ -116,7 +116,7 @@ class Engine {
     if (box_.periodic_xy) wrap_into_box();
     const std::vector<int>& order = list_.sort(state_, box_);
     loop_.save_history(state_, list_, order);
-    state_.permute(order);
+    state_.permute(order, threads_);
     list_.build(state_, box_);
     loop_.on_rebuild(state_, list_);
   }

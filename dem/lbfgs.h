@@ -62,7 +62,7 @@ void relax_lbfgs(Run<Law>& run) {
   const auto& fy = engine.fy();
   const auto& fz = engine.fz();
   const auto& ids = engine.ids();
-  std::vector<double> x0(n3), g(n3), g_old(n3), q(n3);
+  BigVector<double> x0(n3), g(n3), g_old(n3), q(n3);
   // index[s]: the vectors' index of the particle now in slot s, renewed after each rebuild.
   std::vector<int> start_index(n), index(n);
   for (int s = 0; s < n; ++s) start_index[ids[s]] = s;
@@ -75,7 +75,7 @@ void relax_lbfgs(Run<Law>& run) {
   };
   LbfgsHistory<m> history(n, engine.sums());  // the pairs (s, y) and H g (dem/lbfgs_history.h)
 
-  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
+  auto dot = [&](const BigVector<double>& a, const BigVector<double>& b) {
     return engine.sums().template sum<1>(n, [&](int i, double* acc) {
       const std::size_t o = 3 * static_cast<std::size_t>(i);
       acc[0] += a[o] * b[o] + a[o + 1] * b[o + 1] + a[o + 2] * b[o + 2];

@@ -37,6 +37,7 @@
 #include <limits>
 #include <vector>
 
+#include "dem/big_vector.h"
 #include "dem/thread_sums.h"
 
 namespace granforce::dem {
@@ -67,8 +68,7 @@ class LbfgsHistory {
   // and the gradient before it, g_old), the pair (s, y = g − g_old) is formed and kept where its
   // curvature s·y and y·y are positive (the oldest pair makes room); returns whether it was kept.
   // Without `step`, only the dot products with g are renewed. Either way apply() may follow.
-  bool renew(const std::vector<double>& g, const std::vector<double>* step, double c,
-             const std::vector<double>* g_old) {
+  bool renew(const BigVector<double>& g, const BigVector<double>* step, double c, const BigVector<double>* g_old) {
     const int old = stored_;
     std::array<const double*, M> so{}, yo{};
     for (int a = 0; a < old; ++a) so[a] = s_[slot(a)].data(), yo[a] = y_[slot(a)].data();
@@ -136,7 +136,7 @@ class LbfgsHistory {
 
   // q = H g from the pairs and the dot products of the last renew(g) (stored() > 0); returns g·q,
   // or NaN when the small triangular systems break down (the caller then forgets the pairs).
-  double apply(const std::vector<double>& g, std::vector<double>& q) const {
+  double apply(const BigVector<double>& g, BigVector<double>& q) const {
     const int k = stored_;
     std::array<double, M> u{}, p{};
     // u = R⁻¹ a (back substitution), a_i = s_i·g.
@@ -188,7 +188,7 @@ class LbfgsHistory {
 
   int n_;
   ThreadSums& sums_;
-  std::array<std::vector<double>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
+  std::array<BigVector<double>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
   std::array<int, M + 1> order_{};                // ring of slots, oldest first from first_
   int first_ = 0, stored_ = 0;
   double gamma_ = 0;

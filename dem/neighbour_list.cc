@@ -22,6 +22,7 @@ NeighbourList::NeighbourList(int n, double skin, int threads) : n_(n), skin_(ski
 const std::vector<int>& NeighbourList::sort(const ParticleState& s, const Box& box) {
   ++builds_;
   double rmax = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : rmax)
   for (int i = 0; i < n_; ++i) rmax = std::max(rmax, s.r[i]);
   const double cut = 2.0 * rmax + skin_;
   const Eigen::Vector3d L = box.hi - box.lo;
@@ -33,6 +34,13 @@ const std::vector<int>& NeighbourList::sort(const ParticleState& s, const Box& b
     if (static_cast<double>(nc[0]) * nc[1] * nc[2] <= max_cells) break;
   }
   const double cs[3] = {L[0] / nc[0], L[1] / nc[1], L[2] / nc[2]};
+  rmax_ = rmax;
+  for (int a = 0; a < 3; ++a) {
+    cell_size_[a] = cs[a];
+    cell_lo_[a] = box.lo[a];
+    // Rounding of a coordinate and of its cell (at most a few ulp of |lo| + L) stays far below it.
+    trim_slack_[a] = 1e-9 * (std::abs(box.lo[a]) + L[a]);
+  }
   const std::size_t ncell = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
   // Cell order (the header says why): walled x, y, z from fastest to slowest; periodic z, the
   // shorter periodic axis, the longer one (x on a tie).
@@ -49,11 +57,12 @@ const std::vector<int>& NeighbourList::sort(const ParticleState& s, const Box& b
     int c = static_cast<int>(std::floor((v - box.lo[a]) / cs[a]));
     return std::clamp(c, 0, nc[a] - 1);
   };
+#pragma omp parallel for num_threads(threads_) schedule(static)
   for (int i = 0; i < n_; ++i) {
     const int c[3] = {cell_coord(s.x[i], 0), cell_coord(s.y[i], 1), cell_coord(s.z[i], 2)};
     cell_of_[i] = (static_cast<long>(c[as]) * nc[am] + c[am]) * nc[af] + c[af];
-    ++cell_start_[cell_of_[i] + 1];
   }
+  for (int i = 0; i < n_; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n_; ++i) order_[cell_fill_[cell_of_[i]]++] = i;  // new slot -> old slot
@@ -79,12 +88,13 @@ void NeighbourList::rows_walled(const ParticleState& s) {
       const int cx = static_cast<int>(c % nc[0]), cy = static_cast<int>((c / nc[0]) % nc[1]),
                 cz = static_cast<int>(c / (static_cast<long>(nc[0]) * nc[1]));
       const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
-      const int x_lo = std::max(0, cx - 1), x_hi = std::min(nc[0] - 1, cx + 1);
+      const Reach rx = reach(xi, cx, 0, ri), ry = reach(yi, cy, 1, ri), rz = reach(zi, cz, 2, ri);
+      const int x_lo = std::max(0, cx - rx.below), x_hi = std::min(nc[0] - 1, cx + rx.above);
       int cnt = 0;
       int* nb = &scratch_[static_cast<std::size_t>(i) * cap_];
       const int last = cap_ - 1;
-      for (int ez = cz; ez <= std::min(nc[2] - 1, cz + 1); ++ez)
-        for (int ey = ez == cz ? cy : std::max(0, cy - 1); ey <= std::min(nc[1] - 1, cy + 1); ++ey) {
+      for (int ez = cz; ez <= std::min(nc[2] - 1, cz + rz.above); ++ez)
+        for (int ey = ez == cz ? cy : std::max(0, cy - ry.below); ey <= std::min(nc[1] - 1, cy + ry.above); ++ey) {
           const long row = (static_cast<long>(ez) * nc[1] + ey) * nc[0];
           const long j0 = ez == cz && ey == cy ? i + 1 : cell_start_[row + x_lo];
           const long j1 = cell_start_[row + x_hi + 1];
@@ -127,15 +137,18 @@ void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
       const int cf = static_cast<int>(c % nf), cm = static_cast<int>((c / nf) % nm),
                 cs = static_cast<int>(c / (static_cast<long>(nf) * nm));
       const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
-      const int f_lo = std::max(0, cf - 1), f_hi = std::min(nf - 1, cf + 1);
+      const double at[3] = {xi, yi, zi};
+      const Reach rf = reach(at[axis_fast_], cf, axis_fast_, ri), rm = reach(at[axis_mid_], cm, axis_mid_, ri),
+                  rs = reach(at[axis_slow_], cs, axis_slow_, ri);
+      const int f_lo = std::max(0, cf - rf.below), f_hi = std::min(nf - 1, cf + rf.above);
       int cnt = 0, wcnt = 0;
       int* nb = &scratch_[static_cast<std::size_t>(i) * cap_];
       int* wb = &wrap_scratch_[static_cast<std::size_t>(i) * wrap_cap_];
       const int last = cap_ - 1, wlast = wrap_cap_ - 1;
-      for (int ds = -1; ds <= 1; ++ds) {
+      for (int ds = -rs.below; ds <= rs.above; ++ds) {
         const bool across = cs + ds < 0 || cs + ds >= ns;
         const int es = (cs + ds + ns) % ns;
-        for (int dm = -1; dm <= 1; ++dm) {
+        for (int dm = -rm.below; dm <= rm.above; ++dm) {
           const int em = (cm + dm + nm) % nm;
           const long row = (static_cast<long>(es) * nm + em) * nf;
           const long j0 = cell_start_[row + f_lo], j1 = cell_start_[row + f_hi + 1];
@@ -168,6 +181,7 @@ void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
 }
 
 void NeighbourList::build(const ParticleState& s, const Box& box) {
+#pragma omp parallel for num_threads(threads_) schedule(static)
   for (int q = 0; q < n_; ++q) lscratch_[q] = cell_of_[order_[q]];
   cell_of_.swap(lscratch_);
   if (box.periodic_xy) {
@@ -201,10 +215,10 @@ void NeighbourList::build(const ParticleState& s, const Box& box) {
   span_ = span;
   chunk_ = std::max<long>(span_, (n_ + kMaxChunks - 1) / kMaxChunks);
   nchunks_ = static_cast<int>((n_ + chunk_ - 1) / chunk_);
-  x0_ = s.x;
-  y0_ = s.y;
-  z0_ = s.z;
-  r0_ = s.r;
+  // The reference positions for stale(), copied on every thread (a copy: the same bytes).
+  for (auto* v : {&x0_, &y0_, &z0_, &r0_}) v->resize(static_cast<std::size_t>(n_));
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int i = 0; i < n_; ++i) x0_[i] = s.x[i], y0_[i] = s.y[i], z0_[i] = s.z[i], r0_[i] = s.r[i];
 }
 
 bool NeighbourList::stale(const ParticleState& s) const {
@@ -218,7 +232,7 @@ bool NeighbourList::stale(const ParticleState& s) const {
   return !(2.0 * std::sqrt(maxd2) + 2.0 * maxdr < skin_);
 }
 
-std::vector<std::pair<long, long>> NeighbourList::listed_pairs(const std::vector<long>& ids) const {
+std::vector<std::pair<long, long>> NeighbourList::listed_pairs(const BigVector<long>& ids) const {
   std::vector<std::pair<long, long>> out;
   for (int i = 0; i < n_; ++i)
     for (long k = start_[i]; k < start_[i + 1]; ++k) {

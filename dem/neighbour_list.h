@@ -17,11 +17,17 @@
 // - The list stays valid while 2·(max displacement) + 2·(max radius growth) since the build is
 //   below the skin. (The exact bound, the two largest of displacement + growth summed, rebuilds
 //   10 % less often at N = 8000 but changes the default bytes; dem/NOTES.md, session 4.)
+// - A stencil cell is scanned only where i is within r_i + r_max + skin of its face: along each
+//   axis i's distance to its own cell's face bounds its distance to every particle beyond it. The
+//   cells are at least 2 r_max + skin wide, so a small sphere near its cell's centre skips up to
+//   two thirds of the stencil. Every skipped pair is one the distance test would refuse, so the
+//   list, its order and every byte of a run stay the same (dem/NOTES.md, session 17).
 #pragma once
 
 #include <utility>
 #include <vector>
 
+#include "dem/big_vector.h"
 #include "dem/packing.h"
 #include "dem/particle_state.h"
 
@@ -63,7 +69,7 @@ class NeighbourList {
   double skin() const { return skin_; }
 
   // Listed pairs (i < j, by original id), for the brute-force comparison in the tests.
-  std::vector<std::pair<long, long>> listed_pairs(const std::vector<long>& ids) const;
+  std::vector<std::pair<long, long>> listed_pairs(const BigVector<long>& ids) const;
 
  private:
   void rows_walled(const ParticleState& s);
@@ -71,21 +77,36 @@ class NeighbourList {
 
   static constexpr long kMaxChunks = 64;  // independent of the thread count
 
+  // Along axis a, whether particle (coordinate v, cell c, radius ri) can reach the stencil cell
+  // below its own (below = 1) and the one above (above = 1): 0 where it is at least
+  // ri + r_max + skin (and a rounding slack) from that face.
+  struct Reach {
+    int below, above;
+  };
+  Reach reach(double v, int c, int a, double ri) const {
+    const double cut = ri + rmax_ + skin_ + trim_slack_[a];
+    const double face = cell_lo_[a] + c * cell_size_[a];
+    return {v - face < cut ? 1 : 0, face + cell_size_[a] - v < cut ? 1 : 0};
+  }
+
   int n_;
   double skin_;
   int threads_;
   int nc_[3] = {1, 1, 1};
-  std::vector<long> cell_of_, cell_start_, cell_fill_, lscratch_;
+  double cell_size_[3] = {0, 0, 0}, cell_lo_[3] = {0, 0, 0}, trim_slack_[3] = {0, 0, 0};
+  double rmax_ = 0;
+  BigVector<long> cell_of_, lscratch_;
+  std::vector<long> cell_start_, cell_fill_;
   std::vector<int> order_;
-  std::vector<int> nbr_, count_, scratch_;  // nbr_: row i is [start_[i], start_[i+1])
-  std::vector<long> start_;
-  std::vector<int> wrap_nbr_, wrap_count_, wrap_scratch_;  // the wrap list, likewise
-  std::vector<long> wrap_start_;
+  BigVector<int> nbr_, count_, scratch_;  // nbr_: row i is [start_[i], start_[i+1])
+  BigVector<long> start_;
+  BigVector<int> wrap_nbr_, wrap_count_, wrap_scratch_;  // the wrap list, likewise
+  BigVector<long> wrap_start_;
   int cap_ = 32, wrap_cap_ = 8;
   int axis_fast_ = 0, axis_mid_ = 1, axis_slow_ = 2;  // cell order: index = (slow · mid + mid) · fast + fast
   long span_ = 1, chunk_ = 1;
   int nchunks_ = 1;
-  std::vector<double> x0_, y0_, z0_, r0_;
+  BigVector<double> x0_, y0_, z0_, r0_;
   long builds_ = 0;
 };
 

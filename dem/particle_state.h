@@ -7,13 +7,14 @@
 #include <cstddef>
 #include <vector>
 
+#include "dem/big_vector.h"
 #include "dem/packing.h"
 
 namespace granforce::dem {
 
 struct ParticleState {
-  std::vector<double> x, y, z, vx, vy, vz, fx, fy, fz, r, m, inv_m;
-  std::vector<long> id;
+  BigVector<double> x, y, z, vx, vy, vz, fx, fy, fz, r, m, inv_m;
+  BigVector<long> id;
 
   int size() const { return static_cast<int>(r.size()); }
 
@@ -37,22 +38,27 @@ struct ParticleState {
     }
   }
 
-  // v[new slot] = v[order[new slot]] for every array.
-  void permute(const std::vector<int>& order) {
+  // v[new slot] = v[order[new slot]] for every array, on `threads` threads (a copy: the same
+  // bytes on any count). At N = 10⁶ the 13 arrays are 104 MB, moved at every rebuild.
+  void permute(const std::vector<int>& order, int threads) {
     const int n = size();
     scratch_.resize(static_cast<std::size_t>(n));
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &r, &m, &inv_m}) {
-      for (int s = 0; s < n; ++s) scratch_[s] = (*v)[order[s]];
+      const double* from = v->data();
+      double* to = scratch_.data();
+#pragma omp parallel for num_threads(threads) schedule(static)
+      for (int s = 0; s < n; ++s) to[s] = from[order[s]];
       v->swap(scratch_);
     }
     lscratch_.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for num_threads(threads) schedule(static)
     for (int s = 0; s < n; ++s) lscratch_[s] = id[order[s]];
     id.swap(lscratch_);
   }
 
  private:
-  std::vector<double> scratch_;
-  std::vector<long> lscratch_;
+  BigVector<double> scratch_;
+  BigVector<long> lscratch_;
 };
 
 }  // namespace granforce::dem

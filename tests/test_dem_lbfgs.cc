@@ -17,8 +17,8 @@ using namespace granforce::dem;
 namespace {
 
 struct Relaxed {
-  std::vector<double> x, y, z;
-  std::vector<long> ids;
+  BigVector<double> x, y, z;
+  BigVector<long> ids;
   double epot = 0;
   long steps = 0;
   int threads = 0;

@@ -27,7 +27,7 @@ using namespace granforce::dem;
 
 namespace {
 
-using Vec = std::vector<double>;
+using Vec = granforce::dem::BigVector<double>;
 
 double dotv(const Vec& a, const Vec& b) {
   double s = 0;

@@ -37,8 +37,8 @@ Packing periodic_slab_start() {
 }
 
 struct Trajectory {
-  std::vector<double> x, y, z, vx, fx;
-  std::vector<long> ids;
+  BigVector<double> x, y, z, vx, fx;
+  BigVector<long> ids;
   double epot = 0, ekin = 0;
   std::array<double, 6> walls{};
   long rebuilds = 0;
