@@ -6,7 +6,8 @@
 // stream crosses a page every 512 doubles, and the hardware prefetchers and the TLB start over at
 // every crossing. A blocked dot-product pass over 17 arrays of 3·10⁶ doubles (the shape of
 // LbfgsHistory::renew) took 32 ms in 2 MiB pages against 40 ms in 4 KiB pages on this machine,
-// 2 threads (dem/NOTES.md, session 17, for the engine's own numbers).
+// 2 threads, with a 10⁶ relaxation running beside it (dem/NOTES.md, session 17, for the
+// engine's own numbers).
 //
 // Why an allocator and not the system's setting: Debian ships THP as `madvise`, so memory gets
 // huge pages only when the program asks for them before its first touch, and a std::vector

@@ -18,10 +18,11 @@
 //   below the skin. (The exact bound, the two largest of displacement + growth summed, rebuilds
 //   10 % less often at N = 8000 but changes the default bytes; dem/NOTES.md, session 4.)
 // - A stencil cell is scanned only where i is within r_i + r_max + skin of its face: along each
-//   axis i's distance to its own cell's face bounds its distance to every particle beyond it. The
-//   cells are at least 2 r_max + skin wide, so a small sphere near its cell's centre skips up to
-//   two thirds of the stencil. Every skipped pair is one the distance test would refuse, so the
-//   list, its order and every byte of a run stay the same (dem/NOTES.md, session 17).
+//   axis i's distance to its own cell's face bounds its distance to every particle beyond it. At
+//   most one face per axis can be out of reach (a cell is narrower than 2 (r_i + r_max + skin)),
+//   so a sphere near a corner of its cell scans as few as 8 of the 27 stencil cells. Every skipped
+//   pair is one the distance test would refuse, so the list, its order and every byte of a run
+//   stay the same (dem/NOTES.md, session 17).
 #pragma once
 
 #include <utility>
