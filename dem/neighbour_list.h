@@ -18,9 +18,10 @@
 //   below the skin. (The exact bound, the two largest of displacement + growth summed, rebuilds
 //   10 % less often at N = 8000 but changes the default bytes; dem/NOTES.md, session 4.)
 // - A stencil cell is scanned only where i is within r_i + r_max + skin of its face: along each
-//   axis i's distance to its own cell's face bounds its distance to every particle beyond it. At
-//   most one face per axis can be out of reach (a cell is narrower than 2 (r_i + r_max + skin)),
-//   so a sphere near a corner of its cell scans as few as 8 of the 27 stencil cells. Every skipped
+//   axis i's distance to its own cell's face bounds its distance to every particle beyond it.
+//   Where a cell is narrower than 2 (r_i + r_max + skin), as in a dense packing, at most one face
+//   per axis is out of reach, so a sphere near a corner of its cell scans as few as 8 of the 27
+//   stencil cells (a dilute start's larger cells can skip more). Every skipped
 //   pair is one the distance test would refuse, so the list, its order and every byte of a run
 //   stay the same (dem/NOTES.md, session 17).
 #pragma once
