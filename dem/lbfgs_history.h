@@ -189,7 +189,7 @@ class LbfgsHistory {
   int n_;
   ThreadSums& sums_;
   std::array<BigVector<double>, M + 1> s_, y_;  // M + 1 slots: the new pair is formed in the spare
-  std::array<int, M + 1> order_{};                // ring of slots, oldest first from first_
+  std::array<int, M + 1> order_{};              // ring of slots, oldest first from first_
   int first_ = 0, stored_ = 0;
   double gamma_ = 0;
   std::array<std::array<double, M + 1>, M + 1> sy_{}, yy_{};  // by slot: s_i·y_j (i older or equal), y_i·y_j
