@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -152,6 +153,7 @@ class ContactLoop {
     const int* __restrict nbr = list.neighbours();
     const long* __restrict wrow = list.wrap_rows();
     const int* __restrict wnbr = list.wrap_neighbours();
+    const unsigned char* __restrict shifted = list.row_shifted();
 #pragma omp parallel num_threads(threads)
     {
       double hist_dummy[H > 0 ? H : 1] = {};
@@ -167,9 +169,10 @@ class ContactLoop {
           const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
           const double vxi = pvx[i], vyi = pvy[i], vzi = pvz[i];
           double fxi = 0, fyi = 0, fzi = 0;
-          // The contact of i and j, if they touch: force on i (gx, gy, gz) and the pair's energy.
-          auto contact = [&](int j, double* hist, double& gx, double& gy, double& gz, double& energy) {
-            const PairGap g = pair_gap<Periodic>(px, py, pz, pr, mi, i, j);
+          // The contact of i and j, if they touch: force on i (gx, gy, gz) and the pair's energy;
+          // `image` is std::true_type where the pair may need the minimum image.
+          auto contact = [&](auto image, int j, double* hist, double& gx, double& gy, double& gz, double& energy) {
+            const PairGap g = pair_gap<decltype(image)::value>(px, py, pz, pr, mi, i, j);
             if (!g.touching()) {
               if constexpr (H > 0) hist[0] = 0.0;
               return false;
@@ -186,30 +189,39 @@ class ContactLoop {
             if (delta > maxov) maxov = delta;
             return true;
           };
-          for (long k = row[i], kend = row[i + 1]; k < kend; ++k) {
-            const int j = nbr[k];
-            double gx, gy, gz, energy;
-            if (!contact(j, H > 0 ? &hist_[static_cast<std::size_t>(k) * H] : hist_dummy, gx, gy, gz, energy)) continue;
-            fxi += gx;
-            fyi += gy;
-            fzi += gz;
-            if (j < e) {
-              fx_[j] -= gx;
-              fy_[j] -= gy;
-              fz_[j] -= gz;
-            } else {
-              double* q = &spill[3 * (j - e)];
-              q[0] -= gx;
-              q[1] -= gy;
-              q[2] -= gz;
+          auto half_row = [&](auto image) {
+            for (long k = row[i], kend = row[i + 1]; k < kend; ++k) {
+              const int j = nbr[k];
+              double gx, gy, gz, energy;
+              if (!contact(image, j, H > 0 ? &hist_[static_cast<std::size_t>(k) * H] : hist_dummy, gx, gy, gz, energy))
+                continue;
+              fxi += gx;
+              fyi += gy;
+              fzi += gz;
+              if (j < e) {
+                fx_[j] -= gx;
+                fy_[j] -= gy;
+                fz_[j] -= gz;
+              } else {
+                double* q = &spill[3 * (j - e)];
+                q[0] -= gx;
+                q[1] -= gy;
+                q[2] -= gz;
+              }
+              ep += energy;
             }
-            ep += energy;
-          }
+          };
+          // The minimum image only in rows that may cross a periodic face (NeighbourList::row_shifted):
+          // the same distances, without its selects in the other rows.
+          if (Periodic && shifted[i])
+            half_row(std::true_type{});
+          else
+            half_row(std::false_type{});
           if constexpr (Periodic)
             for (long k = wrow[i], kend = wrow[i + 1]; k < kend; ++k) {  // i's own side only
               double gx, gy, gz, energy;
-              if (!contact(wnbr[k], H > 0 ? &wrap_hist_[static_cast<std::size_t>(k) * H] : hist_dummy, gx, gy, gz,
-                           energy))
+              if (!contact(std::true_type{}, wnbr[k], H > 0 ? &wrap_hist_[static_cast<std::size_t>(k) * H] : hist_dummy,
+                           gx, gy, gz, energy))
                 continue;
               fxi += gx;
               fyi += gy;

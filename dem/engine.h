@@ -132,6 +132,9 @@ class Engine {
     loop_.for_each_wall_contact(state_, box_, visit);
   }
 
+  // Whether slot s's row of the list may cross a periodic face (NeighbourList::row_shifted).
+  bool list_row_shifted(int s) const { return list_.row_shifted()[s] != 0; }
+
   // Neighbour pairs (i < j, by original id) whose centres are closer than r_i + r_j + skin.
   std::vector<std::pair<long, long>> listed_pairs() const { return list_.listed_pairs(state_.id); }
 
@@ -149,7 +152,9 @@ class Engine {
   // minimum image covers a centre that has drifted out).
   void wrap_into_box() {
     const double lx = box_.hi.x() - box_.lo.x(), ly = box_.hi.y() - box_.lo.y();
-    for (int i = 0; i < size(); ++i) {
+    const int n = size();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (int i = 0; i < n; ++i) {
       state_.x[i] -= lx * std::floor((state_.x[i] - box_.lo.x()) / lx);
       state_.y[i] -= ly * std::floor((state_.y[i] - box_.lo.y()) / ly);
     }

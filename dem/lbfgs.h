@@ -131,19 +131,21 @@ void relax_lbfgs(Run<Law>& run) {
   for (long k = 1;; ++k) {
     // q = H g: the pass that takes the last move's pair and the dot products with g, then the
     // compact form's pass (dem/lbfgs_history.h); steepest descent while no pair is kept.
+    // d = -shorten q, where shorten keeps every particle's move within max_move; the largest
+    // |q_i|² comes from the compact form's pass, or from its own pass after steepest descent.
     history.renew(g, moved ? &q : nullptr, c_step, &g_old);
-    double gd = history.stored() > 0 ? -history.apply(g, q) : 0.0;
+    double q2max = 0;
+    double gd = history.stored() > 0 ? -history.apply(g, q, &q2max) : 0.0;
     if (!(gd < 0)) {  // no pair, or not downhill (the pairs no longer describe the landscape): forget them
       history.clear();
       steepest();
       gd = -dot(g, q);
-    }
-    // d = -shorten q, where shorten keeps every particle's move within max_move.
-    double q2max = 0;
+      q2max = 0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : q2max)
-    for (int i = 0; i < n; ++i) {
-      const std::size_t o = 3 * static_cast<std::size_t>(i);
-      q2max = std::max(q2max, q[o] * q[o] + q[o + 1] * q[o + 1] + q[o + 2] * q[o + 2]);
+      for (int i = 0; i < n; ++i) {
+        const std::size_t o = 3 * static_cast<std::size_t>(i);
+        q2max = std::max(q2max, q[o] * q[o] + q[o + 1] * q[o + 1] + q[o + 2] * q[o + 2]);
+      }
     }
     const double shorten = q2max > max_move * max_move ? max_move / std::sqrt(q2max) : 1.0;
     gd *= shorten;

@@ -31,8 +31,14 @@
 // interleaved lanes), so 1 and 2 threads give the same bytes.
 #pragma once
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstddef>
 #include <limits>
 #include <vector>
@@ -50,6 +56,28 @@ inline void for_lanes(std::size_t o0, std::size_t o1, F&& f) {
   for (; o + 4 <= o1; o += 4) f(o, 0), f(o + 1, 1), f(o + 2, 2), f(o + 3, 3);
   for (; o < o1; ++o) f(o, static_cast<int>((o - o0) & 3));
 }
+
+// Stores v0, v1 at p and p + 1 past the caches (SSE2's non-temporal store; p 16-byte aligned;
+// plain stores without SSE2). Why: a vector written in one pass over the history and first read
+// in a later one is evicted before that read anyway at N >= 10⁵ (the history is 430 MB at
+// N = 10⁶), and an ordinary store first reads the line it writes, traffic that the non-temporal
+// store does not make. The values, and so the bytes, are the same. Measured at N = 10⁶ (2 threads,
+// a scratch timing of the two passes): renew 19.1 → 18.4 ms, apply, with the largest |q_i|² that
+// was its own pass in dem/lbfgs.h, 8.9 → 8.1 ms.
+inline void store_past_cache(double* p, double v0, double v1) {
+#if defined(__SSE2__)
+  _mm_stream_pd(p, _mm_set_pd(v1, v0));
+#else
+  p[0] = v0, p[1] = v1;
+#endif
+}
+// Orders the non-temporal stores before what follows (the pass's end).
+inline void stores_past_cache_done() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
+}
+inline bool aligned16(const void* p) { return (reinterpret_cast<std::uintptr_t>(p) & 15) == 0; }
 
 template <int M>
 class LbfgsHistory {
@@ -86,11 +114,21 @@ class LbfgsHistory {
       const std::size_t o0 = 3 * static_cast<std::size_t>(i0), o1 = 3 * static_cast<std::size_t>(i1);
       if (pair) {
         double l[4][4] = {};  // [sum][lane]
-        for_lanes(o0, o1, [&](std::size_t o, int t) {
-          const double s = c * dir[o], y = gv[o] - gp[o];
-          sn[o] = s, yn[o] = y;
+        auto lane = [&](std::size_t o, int t, double& s, double& y) {
+          s = c * dir[o], y = gv[o] - gp[o];
           l[0][t] += s * gv[o], l[1][t] += y * gv[o], l[2][t] += s * y, l[3][t] += y * y;
-        });
+        };
+        std::size_t o = o0;
+        if (aligned16(sn + o0) && aligned16(yn + o0)) {  // for_lanes' lanes, the new pair stored past the caches
+          for (; o + 4 <= o1; o += 4) {
+            double s[4], y[4];
+            for (int t = 0; t < 4; ++t) lane(o + t, t, s[t], y[t]);
+            store_past_cache(sn + o, s[0], s[1]), store_past_cache(sn + o + 2, s[2], s[3]);
+            store_past_cache(yn + o, y[0], y[1]), store_past_cache(yn + o + 2, y[2], y[3]);
+          }
+          stores_past_cache_done();
+        }
+        for (; o < o1; ++o) lane(o, static_cast<int>((o - o0) & 3), sn[o], yn[o]);
         for (int q = 0; q < 4; ++q) out[4 * M + q] = (l[q][0] + l[q][1]) + (l[q][2] + l[q][3]);
       }
       for (int a = 0; a < old; ++a) {
@@ -136,7 +174,8 @@ class LbfgsHistory {
 
   // q = H g from the pairs and the dot products of the last renew(g) (stored() > 0); returns g·q,
   // or NaN when the small triangular systems break down (the caller then forgets the pairs).
-  double apply(const BigVector<double>& g, BigVector<double>& q) const {
+  // With q2max, also the largest |q_i|² over particles (a maximum: exact in any order).
+  double apply(const BigVector<double>& g, BigVector<double>& q, double* q2max = nullptr) const {
     const int k = stored_;
     std::array<double, M> u{}, p{};
     // u = R⁻¹ a (back substitution), a_i = s_i·g.
@@ -162,18 +201,35 @@ class LbfgsHistory {
     const double* gv = g.data();
     double* qv = q.data();
     const double gm = gamma_;
-    return sums_.template sum_ranges<1>(n_, [&](int i0, int i1, double* out) {
+    block_max_.assign(static_cast<std::size_t>((n_ + ThreadSums::kBlock - 1) / ThreadSums::kBlock), 0.0);
+    const double gq = sums_.template sum_ranges<1>(n_, [&](int i0, int i1, double* out) {
+      // The block is formed in a buffer of the caches, then stored past them (store_past_cache).
+      alignas(16) double buf[3 * ThreadSums::kBlock];
       const std::size_t o0 = 3 * static_cast<std::size_t>(i0), o1 = 3 * static_cast<std::size_t>(i1);
-      for (std::size_t o = o0; o < o1; ++o) qv[o] = gm * gv[o];
+      const std::size_t len = o1 - o0;
+      const double* gb = gv + o0;
+      for (std::size_t o = 0; o < len; ++o) buf[o] = gm * gb[o];
       for (int a = 0; a < k; ++a) {
-        const double *sa = so[a], *ya = yo[a];
+        const double *sa = so[a] + o0, *ya = yo[a] + o0;
         const double ca = cs[a], da = cy[a];
-        for (std::size_t o = o0; o < o1; ++o) qv[o] += ca * sa[o] + da * ya[o];
+        for (std::size_t o = 0; o < len; ++o) buf[o] += ca * sa[o] + da * ya[o];
       }
       double l[4] = {};
-      for_lanes(o0, o1, [&](std::size_t o, int t) { l[t] += gv[o] * qv[o]; });
+      for_lanes(0, len, [&](std::size_t o, int t) { l[t] += gb[o] * buf[o]; });
       out[0] = (l[0] + l[1]) + (l[2] + l[3]);
+      double m = 0;
+      for (std::size_t o = 0; o + 3 <= len; o += 3)
+        m = std::max(m, buf[o] * buf[o] + buf[o + 1] * buf[o + 1] + buf[o + 2] * buf[o + 2]);
+      block_max_[static_cast<std::size_t>(i0 / ThreadSums::kBlock)] = m;
+      std::size_t o = 0;
+      if (aligned16(qv + o0)) {
+        for (; o + 2 <= len; o += 2) store_past_cache(qv + o0 + o, buf[o], buf[o + 1]);
+        stores_past_cache_done();
+      }
+      for (; o < len; ++o) qv[o0 + o] = buf[o];
     })[0];
+    if (q2max) *q2max = *std::max_element(block_max_.begin(), block_max_.end());
+    return gq;
   }
 
  private:
@@ -194,6 +250,7 @@ class LbfgsHistory {
   double gamma_ = 0;
   std::array<std::array<double, M + 1>, M + 1> sy_{}, yy_{};  // by slot: s_i·y_j (i older or equal), y_i·y_j
   std::array<double, M + 1> sg_{}, yg_{};                     // by slot: s_i·g, y_i·g at the last renew
+  mutable std::vector<double> block_max_;                     // apply's largest |q_i|² by block of ThreadSums
 };
 
 }  // namespace granforce::dem

@@ -17,6 +17,7 @@ NeighbourList::NeighbourList(int n, double skin, int threads) : n_(n), skin_(ski
   start_.assign(N + 1, 0);
   wrap_count_.assign(N, 0);
   wrap_start_.assign(N + 1, 0);
+  row_shifted_.assign(N, 0);
 }
 
 const std::vector<int>& NeighbourList::sort(const ParticleState& s, const Box& box) {
@@ -82,7 +83,8 @@ void NeighbourList::rows_walled(const ParticleState& s) {
   for (;;) {
     scratch_.resize(static_cast<std::size_t>(n_) * cap_);
     int overflow = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow)
+    long span = 1;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow, span)
     for (int i = 0; i < n_; ++i) {
       const long c = cell_of_[i];
       const int cx = static_cast<int>(c % nc[0]), cy = static_cast<int>((c / nc[0]) % nc[1]),
@@ -108,72 +110,124 @@ void NeighbourList::rows_walled(const ParticleState& s) {
         }
       count_[i] = cnt;
       overflow = std::max(overflow, cnt);
+      for (int q = 0; q < std::min(cnt, last); ++q) span = std::max<long>(span, nb[q] - i + 1);
     }
+    span_ = span;
     if (overflow < cap_) break;  // the branch-free append needs one spare slot
     cap_ = overflow + 16;
   }
 }
 
+namespace {
+// Cell c's coordinates (fast, mid, slow) and the first slot index of each stencil row
+// (slow offset ds, mid offset dm, in -1..1, wrapped across the periods), times nf.
+struct CellRows {
+  long cell = -1;
+  int cf = 0, cm = 0, cs = 0;
+  long row[3][3] = {};
+  double shift[3][3][2] = {};  // the row's image: x and y added to x_i - x_j and y_i - y_j
+};
+CellRows row_table(long c, int nf, int nm, int ns, int axis_mid, const double period[2]) {
+  CellRows t;
+  t.cell = c;
+  t.cf = static_cast<int>(c % nf);
+  t.cm = static_cast<int>((c / nf) % nm);
+  t.cs = static_cast<int>(c / (static_cast<long>(nf) * nm));
+  for (int ds = -1; ds <= 1; ++ds)
+    for (int dm = -1; dm <= 1; ++dm) {
+      const int es = (t.cs + ds + ns) % ns, em = (t.cm + dm + nm) % nm;
+      t.row[ds + 1][dm + 1] = (static_cast<long>(es) * nm + em) * nf;
+      // j across the low face is near the high one: x_i - x_j + P, and - P the other way.
+      const int ts = t.cs + ds, tm = t.cm + dm;
+      const double shift_s = ts < 0 ? period[1 - axis_mid] : (ts >= ns ? -period[1 - axis_mid] : 0.0);
+      const double shift_m = tm < 0 ? period[axis_mid] : (tm >= nm ? -period[axis_mid] : 0.0);
+      t.shift[ds + 1][dm + 1][axis_mid] = shift_m;
+      t.shift[ds + 1][dm + 1][1 - axis_mid] = shift_s;
+    }
+  return t;
+}
+}  // namespace
+
 // Periodic in x and y (Box::periodic_xy), cells ordered z (fast, walled), mid, slow (both
 // periodic). The stencil's mid and slow cells wrap; each stencil row is one contiguous range of
 // slots along z. Pairs through a cell reached across the slow axis's period go to the wrap list,
 // from both sides (no "j > i"); the others are the half list, "j > i" tested per pair (the wrap
-// along mid breaks the row order's guarantee). Distances are minimum-image. Needs at least 3 cells
-// across each periodic axis, so that no cell enters the stencil twice.
+// along mid breaks the row order's guarantee). Needs at least 3 cells across each periodic axis,
+// so that no cell enters the stencil twice.
+//
+// Distances are minimum-image, with the image fixed per stencil row: a row reached across a
+// period P is shifted by P, the others not at all (row_table). Why not MinimumImage::wrap_near per
+// pair, as before session 18: its selects, and the divisions that found each particle's cell
+// coordinates and rows (now once per cell), were a fifth of the build. The 10⁶ slab's list took
+// 91 ms to build on 2 threads, 81-83 ms with the divisions once per cell, 70-75 ms with the row's
+// image too (dem/NOTES.md, session 18). It is the same list because where the row's image and wrap_near's differ along an
+// axis (by P >= 3 cells), the row's is within 2 cells, so wrap_near's is more than P - 2 >= 1 cell
+// away, and wrap_near's is within P/2, so the row's is at least P/2 >= 1.5 cells away: both at
+// least one cell, which is at least the cutoff 2 r_max + skin >= r_i + r_j + skin, so both refuse
+// the pair. Where they agree, both compute d - P, d + P or d (d + 0 is d, or +0 for d = -0).
 void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
   const int nf = nc_[axis_fast_], nm = nc_[axis_mid_], ns = nc_[axis_slow_];
   const double* x = s.x.data();
   const double* y = s.y.data();
   const double* z = s.z.data();
   const double* r = s.r.data();
-  const MinimumImage mi(box);
+  const double period[2] = {box.hi.x() - box.lo.x(), box.hi.y() - box.lo.y()};
   for (;;) {
     scratch_.resize(static_cast<std::size_t>(n_) * cap_);
     wrap_scratch_.resize(static_cast<std::size_t>(n_) * wrap_cap_);
     int overflow = 0, wrap_overflow = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow, wrap_overflow)
+    long span = 1;
+    CellRows cur;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow, wrap_overflow, span) \
+    firstprivate(cur)
     for (int i = 0; i < n_; ++i) {
+      // A cell's coordinates, rows and images are shared by its particles, which are consecutive
+      // slots: computed once per cell.
       const long c = cell_of_[i];
-      const int cf = static_cast<int>(c % nf), cm = static_cast<int>((c / nf) % nm),
-                cs = static_cast<int>(c / (static_cast<long>(nf) * nm));
+      if (c != cur.cell) cur = row_table(c, nf, nm, ns, axis_mid_, period);
+      const int cf = cur.cf, cm = cur.cm, cs = cur.cs;
       const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
       const double at[3] = {xi, yi, zi};
       const Reach rf = reach(at[axis_fast_], cf, axis_fast_, ri), rm = reach(at[axis_mid_], cm, axis_mid_, ri),
                   rs = reach(at[axis_slow_], cs, axis_slow_, ri);
       const int f_lo = std::max(0, cf - rf.below), f_hi = std::min(nf - 1, cf + rf.above);
       int cnt = 0, wcnt = 0;
+      bool shifted = false;
       int* nb = &scratch_[static_cast<std::size_t>(i) * cap_];
       int* wb = &wrap_scratch_[static_cast<std::size_t>(i) * wrap_cap_];
       const int last = cap_ - 1, wlast = wrap_cap_ - 1;
       for (int ds = -rs.below; ds <= rs.above; ++ds) {
         const bool across = cs + ds < 0 || cs + ds >= ns;
-        const int es = (cs + ds + ns) % ns;
         for (int dm = -rm.below; dm <= rm.above; ++dm) {
-          const int em = (cm + dm + nm) % nm;
-          const long row = (static_cast<long>(es) * nm + em) * nf;
+          const long row = cur.row[ds + 1][dm + 1];
           const long j0 = cell_start_[row + f_lo], j1 = cell_start_[row + f_hi + 1];
           // Branch-free append (rows_walled): the spare slot is overwritten unless the pair is kept.
+          const double sx = cur.shift[ds + 1][dm + 1][0], sy = cur.shift[ds + 1][dm + 1][1];
           auto scan = [&](long from, int* buf, int& n, int spare) {
             for (long j = from; j < j1; ++j) {
-              double dx = xi - x[j], dy = yi - y[j];
-              mi.wrap_near(dx, dy);
+              const double dx = (xi - x[j]) + sx, dy = (yi - y[j]) + sy;
               const double dz = zi - z[j];
               const double rc = ri + r[j] + skin_;
               buf[std::min(n, spare)] = static_cast<int>(j);
               n += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
             }
           };
-          if (across)
+          if (across) {
             scan(j0, wb, wcnt, wlast);
-          else
+          } else {
+            shifted = shifted || sx != 0.0 || sy != 0.0;
             scan(std::max<long>(i + 1, j0), nb, cnt, last);
+          }
         }
       }
       count_[i] = cnt;
       wrap_count_[i] = wcnt;
+      row_shifted_[i] = shifted ? 1 : 0;
       overflow = std::max(overflow, cnt);
       wrap_overflow = std::max(wrap_overflow, wcnt);
+      for (int q = 0; q < std::min(cnt, last); ++q) span = std::max<long>(span, nb[q] - i + 1);
     }
+    span_ = span;
     if (overflow < cap_ && wrap_overflow < wrap_cap_) break;
     if (overflow >= cap_) cap_ = overflow + 16;
     if (wrap_overflow >= wrap_cap_) wrap_cap_ = wrap_overflow + 16;
@@ -192,6 +246,7 @@ void NeighbourList::build(const ParticleState& s, const Box& box) {
   } else {
     rows_walled(s);
     std::fill(wrap_count_.begin(), wrap_count_.end(), 0);
+    std::fill(row_shifted_.begin(), row_shifted_.end(), 0);
   }
   start_[0] = 0;
   for (int i = 0; i < n_; ++i) start_[i + 1] = start_[i] + count_[i];
@@ -208,11 +263,7 @@ void NeighbourList::build(const ParticleState& s, const Box& box) {
                   wrap_nbr_.data() + wrap_start_[i]);
   // Chunks for the force loop: at least `span` rows each, about kMaxChunks at most, and a fixed
   // function of the list alone.
-  long span = 1;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : span)
-  for (int i = 0; i < n_; ++i)
-    for (long k = start_[i]; k < start_[i + 1]; ++k) span = std::max<long>(span, nbr_[k] - i + 1);
-  span_ = span;
+  // span_ (the largest j - i + 1 of the half list, at least 1) was found by the rows' scan.
   chunk_ = std::max<long>(span_, (n_ + kMaxChunks - 1) / kMaxChunks);
   nchunks_ = static_cast<int>((n_ + chunk_ - 1) / chunk_);
   // The reference positions for stale(), copied on every thread (a copy: the same bytes).

@@ -60,6 +60,11 @@ class NeighbourList {
   const int* wrap_neighbours() const { return wrap_nbr_.data(); }
   std::size_t wrap_entries() const { return wrap_nbr_.size(); }
   const long* rows() const { return start_.data(); }  // row i is [rows()[i], rows()[i + 1])
+  // Whether row i of the half list may hold a pair through a periodic face (then its distances
+  // need the minimum image); 0 for every row of a walled box. Rows without it take the direct
+  // difference, which is the minimum image for them until the next build: their pairs were
+  // within r_i + r_j + skin without a shift, and move less than a skin before the list is stale.
+  const unsigned char* row_shifted() const { return row_shifted_.data(); }
   const int* neighbours() const { return nbr_.data(); }
   bool empty() const { return nbr_.empty() && wrap_nbr_.empty(); }
   std::size_t entries() const { return nbr_.size(); }
@@ -104,6 +109,7 @@ class NeighbourList {
   BigVector<long> start_;
   BigVector<int> wrap_nbr_, wrap_count_, wrap_scratch_;  // the wrap list, likewise
   BigVector<long> wrap_start_;
+  BigVector<unsigned char> row_shifted_;
   int cap_ = 32, wrap_cap_ = 8;
   int axis_fast_ = 0, axis_mid_ = 1, axis_slow_ = 2;  // cell order: index = (slow · mid + mid) · fast + fast
   long span_ = 1, chunk_ = 1;

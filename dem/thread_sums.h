@@ -17,6 +17,8 @@ namespace granforce::dem {
 
 class ThreadSums {
  public:
+  static constexpr int kBlock = 2048;  // slots per block: a fixed constant, never the thread count
+
   explicit ThreadSums(int threads) : threads_(threads) {}
   int threads() const { return threads_; }
   // body(i, acc) adds particle i's terms into acc[0..K); returns the K sums.
@@ -49,7 +51,6 @@ class ThreadSums {
   }
 
  private:
-  static constexpr int kBlock = 2048;  // slots per block: a fixed constant, never the thread count
   int threads_;
   std::vector<double> buf_;
 };

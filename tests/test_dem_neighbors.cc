@@ -109,3 +109,58 @@ TEST_CASE("Periodic in x and y: the list holds exactly the minimum-image brute-f
     }
   }
 }
+
+// The force loop takes the minimum image only in rows that may cross a periodic face
+// (NeighbourList::row_shifted); every other row takes the direct difference. Checked against a
+// brute-force sum over all minimum-image pairs, while the centres drift across the faces between
+// rebuilds (the engine wraps them back only at a rebuild). Tolerance: each force is a sum of at
+// most ~30 terms of at most k r_max = 1e5 in a different order from the brute force's, so the
+// rounding is below 30 · 1e5 · 2⁻⁵² ≈ 1e-9; 1e-6 is a thousand times that, and any wrong image is
+// a whole contact force (about 1e4) off.
+TEST_CASE("Periodic forces equal the brute-force minimum-image sum, the centres drifting across the faces",
+          "[unit]") {
+  const double skin = 0.3, k = 1e5;
+  Packing p = random_config(600, 12.0, 11);
+  p.box.periodic_xy = true;
+  for (int threads : {1, 2}) {
+    Engine<LinearSpringDashpot> e(p, {k, 0}, skin, threads);
+    Rng rng = make_stream(11, 2);
+    const MinimumImage mi(p.box);
+    long shifted_rows = 0, checked = 0;
+    for (int round = 0; round < 12; ++round) {
+      for (int s = 0; s < e.size(); ++s) {
+        e.x()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
+        e.y()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
+        e.z()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
+      }
+      e.maybe_rebuild();
+      e.compute_forces<false>();
+      const int n = e.size();
+      for (int s = 0; s < n; ++s) shifted_rows += e.list_row_shifted(s) ? 1 : 0;
+      std::vector<double> f(3 * static_cast<std::size_t>(n), 0.0);
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) {
+          double dx = e.x()[i] - e.x()[j], dy = e.y()[i] - e.y()[j];
+          mi.wrap(dx, dy);
+          const double dz = e.z()[i] - e.z()[j];
+          const double d = std::sqrt(dx * dx + dy * dy + dz * dz), rs = e.radius()[i] + e.radius()[j];
+          if (d >= rs) continue;
+          const double fn = k * (rs - d) / d;
+          f[3 * i] += fn * dx, f[3 * i + 1] += fn * dy, f[3 * i + 2] += fn * dz;
+          f[3 * j] -= fn * dx, f[3 * j + 1] -= fn * dy, f[3 * j + 2] -= fn * dz;
+        }
+        const double lo = e.z()[i] - p.box.lo.z(), hi = p.box.hi.z() - e.z()[i];
+        if (lo < e.radius()[i]) f[3 * i + 2] += k * (e.radius()[i] - lo);
+        if (hi < e.radius()[i]) f[3 * i + 2] -= k * (e.radius()[i] - hi);
+      }
+      for (int i = 0; i < n; ++i) {
+        CHECK(std::abs(e.fx()[i] - f[3 * i]) < 1e-6);
+        CHECK(std::abs(e.fy()[i] - f[3 * i + 1]) < 1e-6);
+        CHECK(std::abs(e.fz()[i] - f[3 * i + 2]) < 1e-6);
+        ++checked;
+      }
+    }
+    CHECK(shifted_rows > 0);  // the test exercises the rows through a face
+    CHECK(checked == 12L * e.size());
+  }
+}
