@@ -160,11 +160,12 @@ CellRows row_table(long c, int nf, int nm, int ns, int axis_mid, const double pe
 // pair, as before session 18: its selects, and the divisions that found each particle's cell
 // coordinates and rows (now once per cell), were a fifth of the build. The 10⁶ slab's list took
 // 91 ms to build on 2 threads, 81-83 ms with the divisions once per cell, 70-75 ms with the row's
-// image too (dem/NOTES.md, session 18). It is the same list because where the row's image and wrap_near's differ along an
-// axis (by P >= 3 cells), the row's is within 2 cells, so wrap_near's is more than P - 2 >= 1 cell
-// away, and wrap_near's is within P/2, so the row's is at least P/2 >= 1.5 cells away: both at
-// least one cell, which is at least the cutoff 2 r_max + skin >= r_i + r_j + skin, so both refuse
-// the pair. Where they agree, both compute d - P, d + P or d (d + 0 is d, or +0 for d = -0).
+// image too (dem/NOTES.md, session 18). It is the same list: where the row's image and
+// wrap_near's differ along an axis (by P >= 3 cells), the row's is within 2 cells, so wrap_near's
+// is more than P - 2 >= 1 cell away, and wrap_near's is within P/2, so the row's is at least
+// P/2 >= 1.5 cells away. Both are then at least one cell, which is at least the cutoff
+// 2 r_max + skin >= r_i + r_j + skin, so both refuse the pair. Where they agree, both compute
+// d - P, d + P or d (d + 0 is d, or +0 for d = -0).
 void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
   const int nf = nc_[axis_fast_], nm = nc_[axis_mid_], ns = nc_[axis_slow_];
   const double* x = s.x.data();
@@ -177,55 +178,57 @@ void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
     wrap_scratch_.resize(static_cast<std::size_t>(n_) * wrap_cap_);
     int overflow = 0, wrap_overflow = 0;
     long span = 1;
-    CellRows cur;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : overflow, wrap_overflow, span) \
-    firstprivate(cur)
-    for (int i = 0; i < n_; ++i) {
-      // A cell's coordinates, rows and images are shared by its particles, which are consecutive
-      // slots: computed once per cell.
-      const long c = cell_of_[i];
-      if (c != cur.cell) cur = row_table(c, nf, nm, ns, axis_mid_, period);
-      const int cf = cur.cf, cm = cur.cm, cs = cur.cs;
-      const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
-      const double at[3] = {xi, yi, zi};
-      const Reach rf = reach(at[axis_fast_], cf, axis_fast_, ri), rm = reach(at[axis_mid_], cm, axis_mid_, ri),
-                  rs = reach(at[axis_slow_], cs, axis_slow_, ri);
-      const int f_lo = std::max(0, cf - rf.below), f_hi = std::min(nf - 1, cf + rf.above);
-      int cnt = 0, wcnt = 0;
-      bool shifted = false;
-      int* nb = &scratch_[static_cast<std::size_t>(i) * cap_];
-      int* wb = &wrap_scratch_[static_cast<std::size_t>(i) * wrap_cap_];
-      const int last = cap_ - 1, wlast = wrap_cap_ - 1;
-      for (int ds = -rs.below; ds <= rs.above; ++ds) {
-        const bool across = cs + ds < 0 || cs + ds >= ns;
-        for (int dm = -rm.below; dm <= rm.above; ++dm) {
-          const long row = cur.row[ds + 1][dm + 1];
-          const long j0 = cell_start_[row + f_lo], j1 = cell_start_[row + f_hi + 1];
-          // Branch-free append (rows_walled): the spare slot is overwritten unless the pair is kept.
-          const double sx = cur.shift[ds + 1][dm + 1][0], sy = cur.shift[ds + 1][dm + 1][1];
-          auto scan = [&](long from, int* buf, int& n, int spare) {
-            for (long j = from; j < j1; ++j) {
-              const double dx = (xi - x[j]) + sx, dy = (yi - y[j]) + sy;
-              const double dz = zi - z[j];
-              const double rc = ri + r[j] + skin_;
-              buf[std::min(n, spare)] = static_cast<int>(j);
-              n += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
+#pragma omp parallel num_threads(threads_) reduction(max : overflow, wrap_overflow, span)
+    {
+      CellRows cur;  // of the cell of this thread's last particle
+#pragma omp for schedule(static)
+      for (int i = 0; i < n_; ++i) {
+        // A cell's coordinates, rows and images are shared by its particles, which are consecutive
+        // slots: computed once per cell.
+        const long c = cell_of_[i];
+        if (c != cur.cell) cur = row_table(c, nf, nm, ns, axis_mid_, period);
+        const int cf = cur.cf, cm = cur.cm, cs = cur.cs;
+        const double xi = x[i], yi = y[i], zi = z[i], ri = r[i];
+        const double at[3] = {xi, yi, zi};
+        const Reach rf = reach(at[axis_fast_], cf, axis_fast_, ri), rm = reach(at[axis_mid_], cm, axis_mid_, ri),
+                    rs = reach(at[axis_slow_], cs, axis_slow_, ri);
+        const int f_lo = std::max(0, cf - rf.below), f_hi = std::min(nf - 1, cf + rf.above);
+        int cnt = 0, wcnt = 0;
+        bool shifted = false;
+        int* nb = &scratch_[static_cast<std::size_t>(i) * cap_];
+        int* wb = &wrap_scratch_[static_cast<std::size_t>(i) * wrap_cap_];
+        const int last = cap_ - 1, wlast = wrap_cap_ - 1;
+        for (int ds = -rs.below; ds <= rs.above; ++ds) {
+          const bool across = cs + ds < 0 || cs + ds >= ns;
+          for (int dm = -rm.below; dm <= rm.above; ++dm) {
+            const long row = cur.row[ds + 1][dm + 1];
+            const long j0 = cell_start_[row + f_lo], j1 = cell_start_[row + f_hi + 1];
+            // Branch-free append (rows_walled): the spare slot is overwritten unless the pair is kept.
+            const double sx = cur.shift[ds + 1][dm + 1][0], sy = cur.shift[ds + 1][dm + 1][1];
+            auto scan = [&](long from, int* buf, int& n, int spare) {
+              for (long j = from; j < j1; ++j) {
+                const double dx = (xi - x[j]) + sx, dy = (yi - y[j]) + sy;
+                const double dz = zi - z[j];
+                const double rc = ri + r[j] + skin_;
+                buf[std::min(n, spare)] = static_cast<int>(j);
+                n += dx * dx + dy * dy + dz * dz < rc * rc ? 1 : 0;
+              }
+            };
+            if (across) {
+              scan(j0, wb, wcnt, wlast);
+            } else {
+              shifted = shifted || sx != 0.0 || sy != 0.0;
+              scan(std::max<long>(i + 1, j0), nb, cnt, last);
             }
-          };
-          if (across) {
-            scan(j0, wb, wcnt, wlast);
-          } else {
-            shifted = shifted || sx != 0.0 || sy != 0.0;
-            scan(std::max<long>(i + 1, j0), nb, cnt, last);
           }
         }
+        count_[i] = cnt;
+        wrap_count_[i] = wcnt;
+        row_shifted_[i] = shifted ? 1 : 0;
+        overflow = std::max(overflow, cnt);
+        wrap_overflow = std::max(wrap_overflow, wcnt);
+        for (int q = 0; q < std::min(cnt, last); ++q) span = std::max<long>(span, nb[q] - i + 1);
       }
-      count_[i] = cnt;
-      wrap_count_[i] = wcnt;
-      row_shifted_[i] = shifted ? 1 : 0;
-      overflow = std::max(overflow, cnt);
-      wrap_overflow = std::max(wrap_overflow, wcnt);
-      for (int q = 0; q < std::min(cnt, last); ++q) span = std::max<long>(span, nb[q] - i + 1);
     }
     span_ = span;
     if (overflow < cap_ && wrap_overflow < wrap_cap_) break;

@@ -117,8 +117,7 @@ TEST_CASE("Periodic in x and y: the list holds exactly the minimum-image brute-f
 // most ~30 terms of at most k r_max = 1e5 in a different order from the brute force's, so the
 // rounding is below 30 · 1e5 · 2⁻⁵² ≈ 1e-9; 1e-6 is a thousand times that, and any wrong image is
 // a whole contact force (about 1e4) off.
-TEST_CASE("Periodic forces equal the brute-force minimum-image sum, the centres drifting across the faces",
-          "[unit]") {
+TEST_CASE("Periodic forces equal the brute-force minimum-image sum, the centres drifting across the faces", "[unit]") {
   const double skin = 0.3, k = 1e5;
   Packing p = random_config(600, 12.0, 11);
   p.box.periodic_xy = true;
