@@ -40,6 +40,17 @@ std::vector<std::pair<long, long>> brute_pairs(const Packing& p, double skin) {
   return out;
 }
 
+// Every centre moved by uniform(-skin/10, skin/10) per component, then a rebuild where the
+// accumulated motion requires it.
+void drift(Engine<LinearSpringDashpot>& e, Rng& rng, double skin) {
+  for (int s = 0; s < e.size(); ++s) {
+    e.x()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
+    e.y()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
+    e.z()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
+  }
+  e.maybe_rebuild();
+}
+
 }  // namespace
 
 TEST_CASE("Verlet list holds exactly the brute-force pairs, box edges included", "[unit]") {
@@ -62,12 +73,7 @@ TEST_CASE("Contacts found through a stale list match brute force while the skin 
   // Ten rounds of random moves of at most skin/10 per component (uniform in ±skin/10) each; the engine rebuilds only
   // when the accumulated motion requires it.
   for (int round = 0; round < 10; ++round) {
-    for (int s = 0; s < e.size(); ++s) {
-      e.x()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
-      e.y()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
-      e.z()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
-    }
-    e.maybe_rebuild();
+    drift(e, rng, skin);
     std::set<std::pair<long, long>> from_list;
     e.for_each_contact([&](int i, int j, double, double, double) {
       long a = e.ids()[i], b = e.ids()[j];
@@ -127,12 +133,7 @@ TEST_CASE("Periodic forces equal the brute-force minimum-image sum, the centres 
     const MinimumImage mi(p.box);
     long shifted_rows = 0, checked = 0;
     for (int round = 0; round < 12; ++round) {
-      for (int s = 0; s < e.size(); ++s) {
-        e.x()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
-        e.y()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
-        e.z()[s] += (uniform01(rng) - 0.5) * 0.2 * skin;
-      }
-      e.maybe_rebuild();
+      drift(e, rng, skin);
       e.compute_forces<false>();
       const int n = e.size();
       for (int s = 0; s < n; ++s) shifted_rows += e.list_row_shifted(s) ? 1 : 0;
