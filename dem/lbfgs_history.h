@@ -228,7 +228,7 @@ class LbfgsHistory {
       }
       for (; o < len; ++o) qv[o0 + o] = buf[o];
     })[0];
-    if (q2max) *q2max = *std::max_element(block_max_.begin(), block_max_.end());
+    if (q2max && !block_max_.empty()) *q2max = *std::max_element(block_max_.begin(), block_max_.end());
     return gq;
   }
 
