@@ -130,9 +130,8 @@ void relax_lbfgs(Run<Law>& run) {
   double c_step = 0;
   for (long k = 1;; ++k) {
     // q = H g: the pass that takes the last move's pair and the dot products with g, then the
-    // compact form's pass (dem/lbfgs_history.h); steepest descent while no pair is kept.
-    // d = -shorten q, where shorten keeps every particle's move within max_move; the largest
-    // |q_i|² comes from the compact form's pass, or from its own pass after steepest descent.
+    // compact form's pass (dem/lbfgs_history.h), which also gives the largest |q_i|²; steepest
+    // descent while no pair is kept, with a pass of its own for that largest |q_i|².
     history.renew(g, moved ? &q : nullptr, c_step, &g_old);
     double q2max = 0;
     double gd = history.stored() > 0 ? -history.apply(g, q, &q2max) : 0.0;
@@ -142,11 +141,9 @@ void relax_lbfgs(Run<Law>& run) {
       gd = -dot(g, q);
       q2max = 0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : q2max)
-      for (int i = 0; i < n; ++i) {
-        const std::size_t o = 3 * static_cast<std::size_t>(i);
-        q2max = std::max(q2max, q[o] * q[o] + q[o + 1] * q[o + 1] + q[o + 2] * q[o + 2]);
-      }
+      for (int i = 0; i < n; ++i) q2max = std::max(q2max, particle_norm2(q.data(), 3 * static_cast<std::size_t>(i)));
     }
+    // d = -shorten q, where shorten keeps every particle's move within max_move.
     const double shorten = q2max > max_move * max_move ? max_move / std::sqrt(q2max) : 1.0;
     gd *= shorten;
     // Backtracking line search. A rise within the energy's rounding (a sum of N terms; 1e-12 of

@@ -63,7 +63,8 @@ inline void for_lanes(std::size_t o0, std::size_t o1, F&& f) {
 // N = 10⁶), and an ordinary store first reads the line it writes, traffic that the non-temporal
 // store does not make. The values, and so the bytes, are the same. Measured at N = 10⁶ (2 threads,
 // a scratch timing of the two passes): renew 19.1 → 18.4 ms, apply, with the largest |q_i|² that
-// was its own pass in dem/lbfgs.h, 8.9 → 8.1 ms.
+// was its own pass in dem/lbfgs.h, 8.9 → 8.1 ms. In a whole run this is within the noise: a 10⁶
+// slab to step 2500 took 212.5 s with it and 211.8 s without (dem/NOTES.md, session 18).
 inline void store_past_cache(double* p, double v0, double v1) {
 #if defined(__SSE2__)
   _mm_stream_pd(p, _mm_set_pd(v1, v0));
@@ -78,6 +79,11 @@ inline void stores_past_cache_done() {
 #endif
 }
 inline bool aligned16(const void* p) { return (reinterpret_cast<std::uintptr_t>(p) & 15) == 0; }
+
+// |v_k|² of the particle whose components start at v[o] (o = 3 k).
+inline double particle_norm2(const double* v, std::size_t o) {
+  return v[o] * v[o] + v[o + 1] * v[o + 1] + v[o + 2] * v[o + 2];
+}
 
 template <int M>
 class LbfgsHistory {
@@ -218,8 +224,7 @@ class LbfgsHistory {
       for_lanes(0, len, [&](std::size_t o, int t) { l[t] += gb[o] * buf[o]; });
       out[0] = (l[0] + l[1]) + (l[2] + l[3]);
       double m = 0;
-      for (std::size_t o = 0; o + 3 <= len; o += 3)
-        m = std::max(m, buf[o] * buf[o] + buf[o + 1] * buf[o + 1] + buf[o + 2] * buf[o + 2]);
+      for (std::size_t o = 0; o + 3 <= len; o += 3) m = std::max(m, particle_norm2(buf, o));
       block_max_[static_cast<std::size_t>(i0 / ThreadSums::kBlock)] = m;
       std::size_t o = 0;
       if (aligned16(qv + o0)) {

@@ -203,8 +203,8 @@ void NeighbourList::rows_periodic(const ParticleState& s, const Box& box) {
           for (int dm = -rm.below; dm <= rm.above; ++dm) {
             const long row = cur.row[ds + 1][dm + 1];
             const long j0 = cell_start_[row + f_lo], j1 = cell_start_[row + f_hi + 1];
-            // Branch-free append (rows_walled): the spare slot is overwritten unless the pair is kept.
             const double sx = cur.shift[ds + 1][dm + 1][0], sy = cur.shift[ds + 1][dm + 1][1];
+            // Branch-free append (rows_walled): the spare slot is overwritten unless the pair is kept.
             auto scan = [&](long from, int* buf, int& n, int spare) {
               for (long j = from; j < j1; ++j) {
                 const double dx = (xi - x[j]) + sx, dy = (yi - y[j]) + sy;

@@ -120,9 +120,9 @@ TEST_CASE("Periodic in x and y: the list holds exactly the minimum-image brute-f
 // (NeighbourList::row_shifted); every other row takes the direct difference. Checked against a
 // brute-force sum over all minimum-image pairs, while the centres drift across the faces between
 // rebuilds (the engine wraps them back only at a rebuild). Tolerance: each force is a sum of at
-// most ~30 terms of at most k r_max = 1e5 in a different order from the brute force's, so the
-// rounding is below 30 · 1e5 · 2⁻⁵² ≈ 1e-9; 1e-6 is a thousand times that, and any wrong image is
-// a whole contact force (about 1e4) off.
+// most ~30 terms of at most k · 2 r_max = 2e5 (random centres overlap deeply) in an order other
+// than the brute force's, so the rounding is below 30 · 2e5 · 2⁻⁵² ≈ 1.3e-9; 1e-6 is 750 times
+// that. A wrong image loses a whole contact force k δ, within 1e-6 only for δ < 1e-11.
 TEST_CASE("Periodic forces equal the brute-force minimum-image sum, the centres drifting across the faces", "[unit]") {
   const double skin = 0.3, k = 1e5;
   Packing p = random_config(600, 12.0, 11);
@@ -131,7 +131,7 @@ TEST_CASE("Periodic forces equal the brute-force minimum-image sum, the centres 
     Engine<LinearSpringDashpot> e(p, {k, 0}, skin, threads);
     Rng rng = make_stream(11, 2);
     const MinimumImage mi(p.box);
-    long shifted_rows = 0, checked = 0;
+    long shifted_rows = 0, across = 0;  // rows marked; touching pairs whose direct distance does not touch
     for (int round = 0; round < 12; ++round) {
       drift(e, rng, skin);
       e.compute_forces<false>();
@@ -141,10 +141,12 @@ TEST_CASE("Periodic forces equal the brute-force minimum-image sum, the centres 
       for (int i = 0; i < n; ++i) {
         for (int j = i + 1; j < n; ++j) {
           double dx = e.x()[i] - e.x()[j], dy = e.y()[i] - e.y()[j];
+          const double raw2 = dx * dx + dy * dy;
           mi.wrap(dx, dy);
           const double dz = e.z()[i] - e.z()[j];
           const double d = std::sqrt(dx * dx + dy * dy + dz * dz), rs = e.radius()[i] + e.radius()[j];
           if (d >= rs) continue;
+          if (raw2 + dz * dz >= rs * rs) ++across;
           const double fn = k * (rs - d) / d;
           f[3 * i] += fn * dx, f[3 * i + 1] += fn * dy, f[3 * i + 2] += fn * dz;
           f[3 * j] -= fn * dx, f[3 * j + 1] -= fn * dy, f[3 * j + 2] -= fn * dz;
@@ -157,10 +159,11 @@ TEST_CASE("Periodic forces equal the brute-force minimum-image sum, the centres 
         CHECK(std::abs(e.fx()[i] - f[3 * i]) < 1e-6);
         CHECK(std::abs(e.fy()[i] - f[3 * i + 1]) < 1e-6);
         CHECK(std::abs(e.fz()[i] - f[3 * i + 2]) < 1e-6);
-        ++checked;
       }
     }
-    CHECK(shifted_rows > 0);  // the test exercises the rows through a face
-    CHECK(checked == 12L * e.size());
+    // Both paths are exercised: rows through a face and rows without, and contacts through a face.
+    CHECK(shifted_rows > 0);
+    CHECK(shifted_rows < 12L * e.size());
+    CHECK(across > 20);
   }
 }
